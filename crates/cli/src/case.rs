@@ -29,6 +29,21 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../cases/poiseuille.toml"),
     ),
     (
+        "oil-layer",
+        "0.1 m of light oil over 0.9 m of water at rest in a closed 1 m tank, mDBC, 3 s",
+        include_str!("../../../cases/oil-layer.toml"),
+    ),
+    (
+        "lock-exchange",
+        "Lock exchange, water against a 950 kg/m3 liquid in a closed channel 2.4 x 0.2 m",
+        include_str!("../../../cases/lock-exchange.toml"),
+    ),
+    (
+        "channel",
+        "Bingham channel flow between plates 1 mm apart, periodic in x: a plug of half the gap",
+        include_str!("../../../cases/channel.toml"),
+    ),
+    (
         "bench",
         "The benchmark dam break: column 1 x 2 m, tank 4 x 3 m, dp = 0.004 (125,000 fluid particles)",
         include_str!("../../../cases/bench.toml"),
@@ -51,8 +66,9 @@ pub struct Case {
     /// Physics and numerics.
     #[serde(default)]
     pub physics: Physics,
-    /// Named fluids, referenced by fluid shapes.
-    #[serde(default = "default_fluids")]
+    /// Named fluids, referenced by fluid shapes. The library fluids ([`FLUID_LIBRARY`]) need not
+    /// be defined; keys given for them override the library's values.
+    #[serde(default)]
     pub fluids: BTreeMap<String, Fluid>,
     /// Simulation domain; fluid leaving it stops the run.
     #[serde(default)]
@@ -141,15 +157,42 @@ pub struct Physics {
     pub wall_fluid: String,
 }
 
-/// A named fluid.
+/// A named fluid: Newtonian, or Herschel-Bulkley-Papanastasiou (HBP) when `tau_y > 0` or
+/// `n != 1`, with consistency mu = rho0 nu.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Fluid {
     /// Reference density (kg/m^3).
     pub rho0: f64,
-    /// Kinematic viscosity (m^2/s).
+    /// Kinematic viscosity (m^2/s); for HBP the consistency over rho0 (m^2 s^(n-2)).
     pub nu: f64,
+    /// HBP yield stress tau_y (Pa); 0 = none.
+    #[serde(default)]
+    pub tau_y: f64,
+    /// HBP power-law index n (-); 1 = Newtonian or Bingham.
+    #[serde(default = "d_one")]
+    pub n: f64,
+    /// HBP (Papanastasiou) regularisation parameter m (s).
+    #[serde(default = "d_hbp_m")]
+    pub m: f64,
+    /// Cap on the apparent kinematic viscosity (m^2/s); 0 = none. Needed for n < 1.
+    #[serde(default)]
+    pub nu_max: f64,
 }
+
+impl Fluid {
+    /// Whether the fluid is non-Newtonian.
+    pub fn is_hbp(&self) -> bool {
+        self.tau_y > 0.0 || self.n != 1.0
+    }
+}
+
+/// Fluids every case may use without defining them (paper.md): (name, rho0 kg/m3, nu m2/s).
+pub const FLUID_LIBRARY: &[(&str, f64, f64)] = &[
+    ("water", 1000.0, 1.0e-6),
+    ("light-oil", 850.0, 3.32e-6),
+    ("heavy-oil", 950.0, 3.00e-2),
+];
 
 /// The domain box; unset corners are found from the geometry.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq, Default)]
@@ -295,13 +338,23 @@ pub enum Gauge {
         /// x (m).
         x: f64,
     },
-    /// Surge-front position: the largest x reached by fluid below z_max.
+    /// Surge-front position: the largest x (or with `direction = "left"` the smallest) reached by
+    /// fluid between z_min and z_max, of one fluid when `fluid` is set.
     Front {
         /// Column prefix.
         name: String,
         /// Only fluid at or below this z counts (m).
         #[serde(default = "d_inf")]
         z_max: f64,
+        /// Only fluid at or above this z counts (m).
+        #[serde(default = "d_neg_inf")]
+        z_min: f64,
+        /// Only this fluid counts; empty = every fluid.
+        #[serde(default, skip_serializing_if = "String::is_empty")]
+        fluid: String,
+        /// "right" (the front moves toward +x, default) or "left".
+        #[serde(default = "d_right")]
+        direction: String,
     },
 }
 
@@ -383,16 +436,50 @@ fn d_max_particles() -> u64 {
 fn d_rho_limits() -> [f64; 2] {
     [0.7, 1.3]
 }
-fn default_fluids() -> BTreeMap<String, Fluid> {
-    let mut m = BTreeMap::new();
-    m.insert(
-        "water".to_string(),
-        Fluid {
-            rho0: 1000.0,
-            nu: 1.0e-6,
-        },
-    );
-    m
+fn d_neg_inf() -> f64 {
+    -1e9
+}
+fn d_hbp_m() -> f64 {
+    100.0
+}
+
+/// Fills `[fluids]` with the library fluids the case refers to (shapes' `fluid`, which defaults
+/// to water, and `physics.wall_fluid`) or lists, keeping every key the case sets itself.
+fn merge_fluid_library(table: &mut toml::Table) {
+    let mut names: Vec<String> = Vec::new();
+    let name_of =
+        |v: Option<&toml::Value>| v.and_then(|x| x.as_str()).unwrap_or("water").to_string();
+    if let Some(shapes) = table
+        .get("geometry")
+        .and_then(|g| g.get("fluid"))
+        .and_then(|f| f.as_array())
+    {
+        for sh in shapes {
+            names.push(name_of(sh.get("fluid")));
+        }
+    }
+    names.push(name_of(
+        table.get("physics").and_then(|p| p.get("wall_fluid")),
+    ));
+    let fluids = table
+        .entry("fluids")
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    let Some(fluids) = fluids.as_table_mut() else {
+        return;
+    };
+    names.extend(fluids.keys().cloned());
+    for (lib, rho0, nu) in FLUID_LIBRARY {
+        if !names.iter().any(|n| n == lib) {
+            continue;
+        }
+        let e = fluids
+            .entry(lib.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if let Some(t) = e.as_table_mut() {
+            t.entry("rho0").or_insert(toml::Value::Float(*rho0));
+            t.entry("nu").or_insert(toml::Value::Float(*nu));
+        }
+    }
 }
 
 impl Default for Physics {
@@ -466,6 +553,7 @@ pub fn load(src: &Source, sets: &[String]) -> Result<Case> {
     for s in sets {
         apply_set(&mut table, s).map_err(|e| anyhow!("--set {s}: {e}"))?;
     }
+    merge_fluid_library(&mut table);
     let case: Case = serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
         let path = e.path().to_string();
         anyhow!("{}: key `{}`: {}", src.label, path, e.inner())
@@ -637,8 +725,32 @@ pub fn validate(c: &Case) -> Result<()> {
         bail!("key `fluids`: at most 200 fluids");
     }
     for (name, f) in &c.fluids {
-        within(&format!("fluids.{name}.rho0"), f.rho0, 1.0, 1e5, "kg/m3")?;
-        within(&format!("fluids.{name}.nu"), f.nu, 0.0, 1e3, "m2/s")?;
+        let k = |key: &str| format!("fluids.{name}.{key}");
+        within(&k("rho0"), f.rho0, 1.0, 1e5, "kg/m3")?;
+        within(&k("nu"), f.nu, 0.0, 1e3, "m2/s")?;
+        within(&k("tau_y"), f.tau_y, 0.0, 1e6, "Pa")?;
+        within(&k("n"), f.n, 0.1, 3.0, "-")?;
+        within(&k("m"), f.m, 0.0, 1e8, "s")?;
+        within(&k("nu_max"), f.nu_max, 0.0, 1e6, "m2/s; 0 = no cap")?;
+        if f.tau_y > 0.0 && f.m <= 0.0 {
+            return Err(range_err(
+                &k("m"),
+                f.m,
+                "must be positive when tau_y > 0 (the Papanastasiou regularisation; the viscosity at rest is nu + m tau_y/rho0)",
+            ));
+        }
+        if f.n < 1.0 && f.nu_max <= 0.0 {
+            return Err(range_err(
+                &k("nu_max"),
+                f.nu_max,
+                "a shear-thinning fluid (n < 1) has infinite viscosity at rest: give a cap nu_max > 0 (m2/s)",
+            ));
+        }
+        if f.is_hbp() && p.viscosity == "artificial" {
+            bail!(
+                "key `fluids.{name}`: a non-Newtonian fluid (tau_y > 0 or n != 1) needs physics.viscosity = \"laminar\" or \"laminar-sps\", not \"artificial\""
+            );
+        }
     }
     let fluid_known = |key: &str, name: &str| -> Result<()> {
         if !c.fluids.contains_key(name) {
@@ -646,7 +758,14 @@ pub fn validate(c: &Case) -> Result<()> {
             return Err(range_err(
                 key,
                 format!("\"{name}\""),
-                &format!("a fluid defined under [fluids]: {names:?}"),
+                &format!(
+                    "a fluid defined under [fluids] ({names:?}) or a library fluid ({})",
+                    FLUID_LIBRARY
+                        .iter()
+                        .map(|f| f.0)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
             ));
         }
         Ok(())
@@ -810,10 +929,27 @@ pub fn validate(c: &Case) -> Result<()> {
                 within(&format!("{key}.x"), *x, -1e6, 1e6, "m")?;
                 name
             }
-            Gauge::Front { name, z_max } => {
+            Gauge::Front {
+                name,
+                z_max,
+                z_min,
+                fluid,
+                direction,
+            } => {
                 if z_max.is_nan() {
                     return Err(range_err(&format!("{key}.z_max"), z_max, "a number (m)"));
                 }
+                if z_min.is_nan() || *z_min > *z_max {
+                    return Err(range_err(
+                        &format!("{key}.z_min"),
+                        z_min,
+                        &format!("a number (m) not above z_max = {z_max}"),
+                    ));
+                }
+                if !fluid.is_empty() {
+                    fluid_known(&format!("{key}.fluid"), fluid)?;
+                }
+                one_of(&format!("{key}.direction"), direction, &["right", "left"])?;
                 name
             }
         };

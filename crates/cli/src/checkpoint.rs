@@ -4,7 +4,7 @@
 //! Layout (little-endian): magic `BOOMSPH\0`, format version u32, metadata length u64 and JSON
 //! text, then time f64, step u64, dt_next f64, n u64, n_bound u64, and per particle in the
 //! current order: pos (2 f64), vel (2 f64), rho f64, mass f64, phase u8, kind u8, id u32,
-//! sps_tau (3 f64); then per boundary particle: ghost offset (2 f64), object u16.
+//! sps_tau (3 f64), nu f64; then per boundary particle: ghost offset (2 f64), object u16.
 
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
@@ -14,7 +14,7 @@ use sph::solver::SolverState;
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"BOOMSPH\0";
-const VERSION: u32 = 2;
+const VERSION: u32 = 3;
 
 /// The run's bookkeeping saved with the state.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq, Default)]
@@ -71,6 +71,7 @@ pub fn to_bytes(state: &SolverState, meta: &RunMeta) -> Vec<u8> {
         put_f64(&mut b, p.sps_tau[i].xx);
         put_f64(&mut b, p.sps_tau[i].xz);
         put_f64(&mut b, p.sps_tau[i].zz);
+        put_f64(&mut b, p.nu[i]);
     }
     for i in 0..p.n_bound {
         put_f64(&mut b, p.ghost[i].x);
@@ -123,8 +124,8 @@ pub fn from_bytes(b: &[u8]) -> Result<(SolverState, RunMeta)> {
     let dt_next = r.f64()?;
     let n = r.u64()? as usize;
     let n_bound = r.u64()? as usize;
-    // 78 bytes per particle (96 for boundary particles) follow the header.
-    if n_bound > n || n > b.len() / 78 {
+    // 86 bytes per particle (104 for boundary particles) follow the header.
+    if n_bound > n || n > b.len() / 86 {
         bail!("the checkpoint's particle counts are inconsistent");
     }
     let mut p = Particles {
@@ -149,6 +150,7 @@ pub fn from_bytes(b: &[u8]) -> Result<(SolverState, RunMeta)> {
             xz: r.f64()?,
             zz: r.f64()?,
         });
+        p.nu.push(r.f64()?);
     }
     for _ in 0..n_bound {
         p.ghost.push(Vector::new(r.f64()?, r.f64()?));

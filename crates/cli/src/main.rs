@@ -69,10 +69,12 @@ enum Cmd {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
-    /// Run a validation case and compare it with its reference (dam-break, still-water, poiseuille, corner);
+    /// Run a validation case and compare it with its reference (dam-break, still-water, poiseuille,
+    /// corner, channel, oil-layer, lock-exchange);
     /// exits with code 2 when the comparison is outside its tolerance.
     Validate {
-        /// Which validation: dam-break, still-water, poiseuille or corner.
+        /// Which validation: dam-break, still-water, poiseuille, corner, channel, oil-layer or
+        /// lock-exchange.
         which: String,
         /// Run folder (default runs/validate-<which>).
         #[arg(long)]
@@ -186,7 +188,15 @@ fn real_main(cli: Cli) -> Result<()> {
             let s = build(&c)?;
             let p = &s.particles;
             let cfg = &s.config;
-            let dt = (cfg.time_step.cfl * cfg.h / cfg.c0).min(cfg.time_step.dt_max);
+            // The viscous limit at rest, over the phases the case uses.
+            let nu_rest = p
+                .fluid_range()
+                .map(|i| cfg.phases[p.phase[i] as usize].nu_at_rest())
+                .fold(0.0, f64::max);
+            let dt_nu = sph::integrate::viscous_dt(cfg.h, nu_rest);
+            let dt = (cfg.time_step.cfl * cfg.h / cfg.c0)
+                .min(cfg.time_step.dt_max)
+                .min(dt_nu);
             let steps = c.time.end / dt;
             let threads = rayon::current_num_threads();
             // Rough: 0.4 to 1.0 M fluid particle-steps/s per core here, less for small cases
@@ -208,11 +218,35 @@ fn real_main(cli: Cli) -> Result<()> {
                 g4(cfg.c0),
                 g4(s.depth)
             );
+            for (k, ph) in cfg.phases.iter().enumerate() {
+                let n = p
+                    .fluid_range()
+                    .filter(|&i| p.phase[i] as usize == k)
+                    .count();
+                let law = match ph.rheology {
+                    sph::rheology::Rheology::Newtonian { nu } => {
+                        format!("Newtonian, nu = {} m2/s", g4(nu))
+                    }
+                    sph::rheology::Rheology::Hbp(h) => format!(
+                        "HBP, mu = {} Pa s^n, n = {}, tau_y = {} Pa, m = {} s, viscosity at rest {} m2/s",
+                        g4(h.mu),
+                        h.n,
+                        g4(h.tau_y),
+                        g4(h.m),
+                        g4(ph.nu_at_rest())
+                    ),
+                };
+                println!(
+                    "fluid `{}`: rho0 = {} kg/m3, {law}; {n} particles",
+                    ph.name,
+                    g4(ph.eos.rho0)
+                );
+            }
             if cfg.periodic_x {
                 println!("periodic in x with period {} m", g4(cfg.domain.size().x));
             }
             println!(
-                "time step about {dt:.3e} s (CFL {} x h/c0, at most the viscous 0.125 h^2/nu); about {steps:.0} steps to {} s",
+                "time step about {dt:.3e} s (CFL {} x h/c0, at most the viscous 0.125 h^2/nu = {dt_nu:.3e} s at rest); about {steps:.0} steps to {} s",
                 c.time.cfl, c.time.end
             );
             println!(
@@ -258,11 +292,48 @@ fn real_main(cli: Cli) -> Result<()> {
             existing,
         } => {
             let base = match which.as_str() {
-                "dam-break" | "still-water" | "poiseuille" | "corner" => which.clone(),
+                "dam-break" | "still-water" | "poiseuille" | "corner" | "channel" | "oil-layer"
+                | "lock-exchange" => which.clone(),
                 w => anyhow::bail!(
-                    "validate {w}: allowed dam-break, still-water, poiseuille, corner"
+                    "validate {w}: allowed dam-break, still-water, poiseuille, corner, channel, oil-layer, lock-exchange"
                 ),
             };
+            if which == "channel" {
+                let out = out.unwrap_or_else(|| PathBuf::from("runs/validate-channel"));
+                let mut pass = true;
+                for (name, vsets) in boomsph::validate::CHANNEL_VARIANTS {
+                    let mut all: Vec<String> = vsets.iter().map(|s| s.to_string()).collect();
+                    all.extend(sets.iter().cloned());
+                    let c = load(&base, &all)?;
+                    let dir = out.join(name);
+                    let k =
+                        pool(threads)?.install(|| boomsph::validate::channel(&c, &dir, name))?;
+                    let rel = k.l2 / k.peak;
+                    let mut ok = rel <= 0.03;
+                    let mut line = format!(
+                        "{name}: t = {:.3} s, L2 error {:.2}% of the peak speed {:.3e} m/s (tolerance 3%), steady to {:.2}%",
+                        k.time,
+                        100.0 * rel,
+                        k.peak,
+                        100.0 * k.drift
+                    );
+                    if let Some(((lo, hi), (elo, ehi))) = k.plug {
+                        let off = ((lo - elo).abs().max((hi - ehi).abs())) / k.dp;
+                        ok &= off <= 1.0;
+                        line += &format!(
+                            "; plug {lo:.4e}..{hi:.4e} m, analytic {elo:.4e}..{ehi:.4e} m, edges off by {off:.2} dp (tolerance 1)"
+                        );
+                    }
+                    println!("{line}{}", if ok { "" } else { "  FAIL" });
+                    println!("  figure {}", dir.join("channel.png").display());
+                    pass &= ok;
+                }
+                println!("channel flows: {}", if pass { "pass" } else { "FAIL" });
+                if !pass {
+                    std::process::exit(2);
+                }
+                return Ok(());
+            }
             let c = load(&base, &sets)?;
             let out =
                 out.unwrap_or_else(|| PathBuf::from("runs").join(format!("validate-{which}")));
@@ -335,6 +406,96 @@ comparing what the run wrote before it stopped"
                     if pass { "pass" } else { "FAIL" }
                 );
                 if !pass {
+                    std::process::exit(2);
+                }
+                return Ok(());
+            }
+            if which == "lock-exchange" {
+                let fronts = boomsph::validate::lock_exchange(&out)?;
+                let mut pass = true;
+                for f in &fronts {
+                    let ok = (0.42..=0.55).contains(&f.froude);
+                    pass &= ok;
+                    println!(
+                        "{} front: U = {:.4} m/s over {} rows between 1 and 3 lock depths of travel, Fr = U / sqrt(g' H) = {:.3} (Benjamin 0.5; accepted 0.42 to 0.55): {}",
+                        f.name,
+                        f.speed,
+                        f.samples,
+                        f.froude,
+                        if ok { "pass" } else { "FAIL" }
+                    );
+                }
+                println!("figure {}", out.join("lock_exchange.png").display());
+                if !pass {
+                    std::process::exit(2);
+                }
+                return Ok(());
+            }
+            if which == "oil-layer" {
+                let sw = boomsph::validate::still_water(&out)?;
+                let itf = boomsph::validate::interface(&out)?;
+                let c = boomsph::case::load_run_case(&out)?;
+                let summary: serde_json::Value = serde_json::from_str(
+                    &std::fs::read_to_string(out.join("summary.json")).context("summary.json")?,
+                )?;
+                let verdict = |ok: bool| if ok { "pass" } else { "FAIL" };
+                let rgh = sw.rho_g_h;
+                let worst = |f: &dyn Fn(&boomsph::validate::PressurePoint) -> f64| {
+                    sw.points
+                        .iter()
+                        .chain(sw.wall_points.iter())
+                        .map(|p| ((f(p) - p.hydrostatic).abs(), p.z))
+                        .fold((0.0f64, 0.0), |a, b| if b.0 > a.0 { b } else { a })
+                };
+                let (w_mean, z_mean) = worst(&|p| p.mean);
+                let (w_last, z_last) = worst(&|p| p.measured);
+                let ok_p = w_mean <= 0.02 * rgh;
+                println!(
+                    "{} probes (fluid and wall), mean of the last 0.5 s: largest |p - p_hydrostatic| = {:.1} Pa = {:.2}% of rho g H = {:.0} Pa at z = {:.3} m (tolerance 2%): {}\n  (at the last output alone: {:.2}% at z = {:.3} m)",
+                    sw.points.len() + sw.wall_points.len(),
+                    w_mean,
+                    100.0 * w_mean / rgh,
+                    rgh,
+                    z_mean,
+                    verdict(ok_p),
+                    100.0 * w_last / rgh,
+                    z_last
+                );
+                let vmax = summary["metrics"]["max_fluid_speed_over_outputs_m_s"]
+                    .as_f64()
+                    .unwrap_or(f64::NAN);
+                let vref = (9.81f64 * sw.h_top).sqrt();
+                let ok_v = vmax <= 0.005 * vref;
+                println!(
+                    "largest speed at any output {:.5} m/s = {:.3}% of sqrt(g H) (tolerance 0.5%): {}",
+                    vmax,
+                    100.0 * vmax / vref,
+                    verdict(ok_v)
+                );
+                let ok_i = itf.worst_dp <= 1.0;
+                println!(
+                    "interface at z = {} m: in every column of 2 dp the highest lower-fluid and lowest upper-fluid particles stay within {:.2} dp of their initial rows (tolerance 1 dp): {}",
+                    itf.z0,
+                    itf.worst_dp,
+                    verdict(ok_i)
+                );
+                let mut ok_m = true;
+                if let Some(ph) = summary["phases"].as_object() {
+                    for (name, v) in ph {
+                        let (dm, dv) = (
+                            v["mass_change_rel"].as_f64().unwrap_or(f64::NAN),
+                            v["volume_change_rel"].as_f64().unwrap_or(f64::NAN),
+                        );
+                        ok_m &= dm.abs() < 1e-12 && dv.abs() < 1e-3;
+                        println!("{name}: mass change {dm:.1e}, volume change {dv:.2e} (relative)");
+                    }
+                }
+                println!(
+                    "walls: {}; figure {}",
+                    c.physics.walls,
+                    out.join("still_water_pressure.png").display()
+                );
+                if !(ok_p && ok_v && ok_i && ok_m) {
                     std::process::exit(2);
                 }
                 return Ok(());

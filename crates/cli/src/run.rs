@@ -91,8 +91,19 @@ pub fn gauge_row(case: &Case, s: &Solver) -> String {
                     num(probes::surface_elevation(s, *x, dom.min.y, dom.max.y))
                 );
             }
-            Gauge::Front { z_max, .. } => {
-                let _ = write!(row, ",{}", num(probes::surge_front(s, *z_max)));
+            Gauge::Front {
+                z_max,
+                z_min,
+                fluid,
+                direction,
+                ..
+            } => {
+                let phase = (!fluid.is_empty())
+                    .then(|| case.fluids.keys().position(|k| k == fluid))
+                    .flatten()
+                    .map(|k| k as u8);
+                let f = probes::surge_front(s, *z_min, *z_max, phase, direction == "left");
+                let _ = write!(row, ",{}", num(f));
             }
         }
     }
@@ -170,6 +181,29 @@ fn without_end(c: &Case) -> String {
     crate::case::to_toml(&c)
 }
 
+/// Fluid totals of one phase.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PhaseTotals {
+    /// Fluid particles of the phase.
+    pub count: u64,
+    /// Their mass (kg per metre of depth).
+    pub mass: f64,
+    /// Their volume, sum of m/rho (m^2, per metre of depth).
+    pub volume: f64,
+}
+
+/// Fluid particle count, mass and volume of each of `n_phases` phases.
+pub fn phase_totals(p: &sph::particles::Particles, n_phases: usize) -> Vec<PhaseTotals> {
+    let mut t = vec![PhaseTotals::default(); n_phases];
+    for i in p.fluid_range() {
+        let k = &mut t[p.phase[i] as usize];
+        k.count += 1;
+        k.mass += p.mass[i];
+        k.volume += p.mass[i] / p.rho[i];
+    }
+    t
+}
+
 /// Runs a case into `opts.out`.
 pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
     let out = &opts.out;
@@ -186,6 +220,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
     for w in &warnings {
         eprintln!("warning: {w}");
     }
+    let initial_phases = phase_totals(&particles, phase_names.len());
     let ckdir = out.join("checkpoint");
     let (mut solver, mut meta) = if opts.resume {
         let old_case = crate::case::load_run_case(out)
@@ -360,17 +395,21 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
     let loop_s = loop_start.elapsed().as_secs_f64().max(1e-9);
     let p = solver.particles();
     let mut phase_mass = serde_json::Map::new();
+    let now = phase_totals(p, phase_names.len());
     for (k, name) in phase_names.iter().enumerate() {
-        let (mut m, mut n) = (0.0, 0u64);
-        for i in p.fluid_range() {
-            if p.phase[i] as usize == k {
-                m += p.mass[i];
-                n += 1;
-            }
-        }
+        let (a, b) = (initial_phases[k], now[k]);
+        let rel = |x: f64, x0: f64| if x0 > 0.0 { x / x0 - 1.0 } else { 0.0 };
         phase_mass.insert(
             name.clone(),
-            json!({"fluid_particles": n, "mass_kg_per_m": m}),
+            json!({
+                "fluid_particles": b.count,
+                "mass_kg_per_m": b.mass,
+                "volume_m2": b.volume,
+                "initial_mass_kg_per_m": a.mass,
+                "initial_volume_m2": a.volume,
+                "mass_change_rel": rel(b.mass, a.mass),
+                "volume_change_rel": rel(b.volume, a.volume),
+            }),
         );
     }
     let vmax = p

@@ -10,6 +10,7 @@ use sph::forces::{DensityDiffusion, Viscosity};
 use sph::integrate::TimeStepControl;
 use sph::math::{Aabb, Real, Vector};
 use sph::particles::{Kind, ParticleInit, Particles, NO_OBJECT};
+use sph::rheology::{Hbp, Rheology};
 use sph::solver::SolverConfig;
 
 /// A case turned into particles and solver settings.
@@ -284,6 +285,26 @@ fn wall_surface(w: &WallShape) -> Surface {
     }
 }
 
+/// The rheology of a case fluid: Newtonian unless it has a yield stress or n != 1; HBP with
+/// consistency mu = rho0 nu and the cap eta_max = rho0 nu_max.
+pub fn rheology_of(f: &crate::case::Fluid) -> Rheology {
+    if f.is_hbp() {
+        Rheology::Hbp(Hbp {
+            mu: f.rho0 * f.nu,
+            n: f.n,
+            tau_y: f.tau_y,
+            m: f.m,
+            eta_max: if f.nu_max > 0.0 {
+                f.rho0 * f.nu_max
+            } else {
+                f64::INFINITY
+            },
+        })
+    } else {
+        Rheology::Newtonian { nu: f.nu }
+    }
+}
+
 /// Builds the particles and the solver configuration.
 pub fn build(c: &Case) -> Result<Setup> {
     let dp = c.dp;
@@ -520,19 +541,50 @@ pub fn build(c: &Case) -> Result<Setup> {
             Phase {
                 name: n.clone(),
                 eos: Tait::new(f.rho0, c0, c.physics.gamma),
-                nu: f.nu,
+                rheology: rheology_of(f),
             }
         })
         .collect();
     // Walls take the wall fluid's properties; it becomes phase index `wall_phase`.
     let wall_phase = phase_of(&c.physics.wall_fluid);
 
+    // The weight (Pa) of the fluid shapes stacked on shape `si` at x: those whose bottom lies on
+    // its free surface (within dp/2) and that span x, each with what is stacked on it in turn
+    // (oil over water).
+    fn stacked(
+        shapes: &[Shape],
+        rho0: &[Real],
+        g: Real,
+        dp: Real,
+        si: usize,
+        x: Real,
+        depth: usize,
+    ) -> Real {
+        if depth > shapes.len() {
+            return 0.0;
+        }
+        let top = shapes[si].surface;
+        shapes
+            .iter()
+            .enumerate()
+            .filter(|(t, s)| {
+                *t != si && (s.zmin - top).abs() < 0.5 * dp && x >= s.xmin && x <= s.xmax
+            })
+            .map(|(t, s)| {
+                rho0[s.phase as usize] * g * (s.surface - s.zmin)
+                    + stacked(shapes, rho0, g, dp, t, x, depth + 1)
+            })
+            .fold(0.0, f64::max)
+    }
+    let rho0s: Vec<Real> = phases.iter().map(|p| p.eos.rho0).collect();
+    let overburden = |si: usize, x: Real, d: usize| stacked(&shapes, &rho0s, g_down, dp, si, x, d);
     let fluid: Vec<ParticleInit> = fluid_unique
         .iter()
         .map(|(p, si)| {
             let s = &shapes[*si];
             let eos = phases[s.phase as usize].eos;
-            let rho = eos.hydrostatic_density((s.surface - p.y).max(0.0), g_down);
+            let load = eos.rho0 * g_down * (s.surface - p.y).max(0.0) + overburden(*si, p.x, 0);
+            let rho = eos.density(load);
             ParticleInit {
                 pos: *p,
                 vel: Vector::ZERO,
@@ -553,16 +605,19 @@ pub fn build(c: &Case) -> Result<Setup> {
         .zip(&ghosts)
         .map(|((p, wi), ghost)| {
             // Hydrostatic density under the fluid shapes above this wall particle, else rho0.
-            let surface = shapes
+            let load = shapes
                 .iter()
-                .filter(|s| p.x >= s.xmin - 2.0 * h && p.x <= s.xmax + 2.0 * h)
-                .map(|s| s.surface)
-                .fold(f64::NEG_INFINITY, f64::max);
-            let rho = if surface > p.y {
-                weos.hydrostatic_density(surface - p.y, g_down)
-            } else {
-                weos.rho0
-            };
+                .enumerate()
+                .filter(|(_, s)| {
+                    p.x >= s.xmin - 2.0 * h && p.x <= s.xmax + 2.0 * h && s.surface > p.y
+                })
+                .map(|(si, s)| {
+                    let x = p.x.clamp(s.xmin, s.xmax);
+                    phases[s.phase as usize].eos.rho0 * g_down * (s.surface - p.y)
+                        + overburden(si, x, 0)
+                })
+                .fold(0.0, f64::max);
+            let rho = weos.density(load);
             ParticleInit {
                 pos: *p,
                 vel: Vector::ZERO,
@@ -663,15 +718,9 @@ pub fn build(c: &Case) -> Result<Setup> {
         time_step: TimeStepControl {
             cfl: c.time.cfl,
             dt_min: c.time.dt_min_factor * h / c0,
-            // The viscous limit (Morris, Fox and Zhu 1997): dt <= 0.125 h^2 / nu_max.
-            dt_max: {
-                let nu_max = c.fluids.values().map(|f| f.nu).fold(0.0, f64::max);
-                if nu_max > 0.0 {
-                    0.125 * h * h / nu_max
-                } else {
-                    f64::INFINITY
-                }
-            },
+            // The solver applies the viscous limit 0.125 h^2 / nu_max itself, from the
+            // particles' current viscosities.
+            dt_max: f64::INFINITY,
         },
         dt_initial: c.time.dt_initial_factor * h / c0,
         viscosity,

@@ -220,8 +220,38 @@ pub struct PressurePoint {
     pub measured: f64,
     /// Mean of the measured pressure over the outputs of the last 0.5 s (Pa).
     pub mean: f64,
-    /// rho0 g (H - z) (Pa).
+    /// The hydrostatic pressure of the fluid layers above z (Pa): rho0 g (H - z) for one fluid.
     pub hydrostatic: f64,
+}
+
+/// The case's fluid boxes as (rho0 kg/m3, bottom m, top m), the top being the box's `surface`
+/// when it is set.
+fn fluid_boxes(case: &Case) -> Result<Vec<(f64, f64, f64)>> {
+    let mut out = Vec::new();
+    for f in &case.geometry.fluid {
+        match f {
+            FluidShape::Box {
+                min,
+                max,
+                fluid,
+                surface,
+            } => out.push((case.fluids[fluid].rho0, min[1], surface.unwrap_or(max[1]))),
+            _ => bail!("the hydrostatic comparison needs fluid boxes only"),
+        }
+    }
+    if out.is_empty() {
+        bail!("the hydrostatic comparison needs a [[geometry.fluid]] box");
+    }
+    Ok(out)
+}
+
+/// Hydrostatic pressure (Pa) at height `z` under horizontal layers `(rho0, bottom, top)`:
+/// g times the integral of the density from z up, g sum rho0 (top - max(z, bottom))+.
+fn layered_hydrostatic(layers: &[(f64, f64, f64)], z: f64, g: f64) -> f64 {
+    layers
+        .iter()
+        .map(|(rho, lo, hi)| rho * g * (hi - z.max(*lo)).max(0.0))
+        .sum()
 }
 
 /// Index of gauge `name`'s pressure column in gauges.csv.
@@ -238,16 +268,17 @@ fn column_mean(rows: &[&Vec<f64>], i: usize) -> f64 {
     rows.iter().map(|r| r[i]).sum::<f64>() / rows.len() as f64
 }
 
-/// A still-water run compared with hydrostatics at its last output.
+/// A still-water run (one fluid, or horizontal layers of several: oil over water) compared with
+/// hydrostatics at its last output.
 #[derive(Clone, Debug)]
 pub struct StillWater {
     /// Point probes in the fluid, sorted by height.
     pub points: Vec<PressurePoint>,
     /// Wall-pressure probes, sorted by height (bottom probes first).
     pub wall_points: Vec<PressurePoint>,
-    /// rho0 g H (Pa).
+    /// The hydrostatic pressure at the bottom, rho0 g H for one fluid (Pa).
     pub rho_g_h: f64,
-    /// Still-water level H (m).
+    /// Still-water level H (m), the top of the highest fluid box.
     pub h_top: f64,
     /// Mean distance from the tank's wall faces to the nearest fluid particle, measured along
     /// the face normal, in units of dp: over face points at the initial lattice's columns (rows)
@@ -261,11 +292,11 @@ pub struct StillWater {
 /// checkpoint; writes `still_water_pressure.csv` and `.png`.
 pub fn still_water(run: &Path) -> Result<StillWater> {
     let case = crate::case::load_run_case(run)?;
-    let (h_top, rho0) = match case.geometry.fluid.first() {
-        Some(FluidShape::Box { max, fluid, .. }) => (max[1], case.fluids[fluid].rho0),
-        _ => bail!("the still-water comparison needs a [[geometry.fluid]] box"),
-    };
+    let boxes = fluid_boxes(&case)?;
+    let h_top = boxes.iter().map(|b| b.2).fold(f64::NEG_INFINITY, f64::max);
+    let z_bottom = boxes.iter().map(|b| b.1).fold(f64::INFINITY, f64::min);
     let g = (case.physics.gravity[0].powi(2) + case.physics.gravity[1].powi(2)).sqrt();
+    let hydrostatic = |z: f64| layered_hydrostatic(&boxes, z, g);
     let tab = Table::read(&run.join("gauges.csv"))?;
     let last = tab
         .rows
@@ -289,7 +320,7 @@ pub fn still_water(run: &Path) -> Result<StillWater> {
             z: at[1],
             measured: last[i],
             mean: column_mean(&recent, i),
-            hydrostatic: rho0 * g * (h_top - at[1]),
+            hydrostatic: hydrostatic(at[1]),
         });
     }
     pts.sort_by(|a, b| a.z.total_cmp(&b.z));
@@ -307,7 +338,7 @@ pub fn still_water(run: &Path) -> Result<StillWater> {
     std::fs::write(run.join("still_water_pressure.csv"), csv)?;
     let mut series = vec![
         Series {
-            label: "rho0 g (H - z)".into(),
+            label: "hydrostatic".into(),
             points: pts
                 .iter()
                 .chain(wall_pts.iter())
@@ -347,7 +378,7 @@ pub fn still_water(run: &Path) -> Result<StillWater> {
     Ok(StillWater {
         points: pts,
         wall_points: wall_pts,
-        rho_g_h: rho0 * g * h_top,
+        rho_g_h: hydrostatic(z_bottom),
         h_top,
         gap_dp,
     })
@@ -499,6 +530,382 @@ pub fn poiseuille(case: &Case, times: &[f64], out: &Path) -> Result<Vec<ProfileC
         true,
     )?;
     Ok(checks)
+}
+
+/// The steady Herschel-Bulkley channel profile u(z) (m/s) between no-slip plates at z = 0 and
+/// z = `gap` (m), driven by a body force `force` (m/s^2), for a fluid of density `rho` (kg/m^3),
+/// consistency `k` (Pa s^n), index `n` and yield stress `tau_y` (Pa): with y = |z - gap/2| and
+/// a = gap/2, the shear stress is rho F y, so the fluid is a rigid plug for y < y0 = tau_y/(rho F)
+/// and, outside it, u = n/(n+1) (rho F)^-1 k^(-1/n) [(rho F a - tau_y)^(1+1/n) - (rho F y - tau_y)^(1+1/n)]
+/// (Bird, Stewart and Lightfoot 2002, problem 8B; Newtonian for n = 1, tau_y = 0). Zero beyond
+/// the plates.
+pub fn hb_channel_exact(z: f64, gap: f64, force: f64, rho: f64, k: f64, n: f64, tau_y: f64) -> f64 {
+    let a = 0.5 * gap;
+    let y = (z - a).abs();
+    if y >= a {
+        return 0.0;
+    }
+    let s = rho * force;
+    let e = 1.0 + 1.0 / n;
+    let stress_excess = |y: f64| (s * y - tau_y).max(0.0);
+    n / (n + 1.0) / (s * k.powf(1.0 / n)) * (stress_excess(a).powf(e) - stress_excess(y).powf(e))
+}
+
+/// The three non-Newtonian channel flows of `boomsph validate channel`: (name, `--set` overrides
+/// of the built-in `channel` case). Each has a wall viscosity of about 1e-6 m2/s and a peak
+/// speed near 1e-5 m/s; the power-law parameters follow from those (docs/validation.md).
+pub const CHANNEL_VARIANTS: &[(&str, &[&str])] = &[
+    ("bingham", &[]),
+    (
+        "shear-thinning",
+        &[
+            "fluids.sample.tau_y=0",
+            "fluids.sample.n=0.5",
+            "fluids.sample.nu=2.449e-7",
+            "fluids.sample.nu_max=1.0e-5",
+            "physics.gravity=[1.2e-4, 0.0]",
+            "time.end=1.0",
+        ],
+    ),
+    (
+        "shear-thickening",
+        &[
+            "fluids.sample.tau_y=0",
+            "fluids.sample.n=1.5",
+            "fluids.sample.nu=5.477e-6",
+            "fluids.sample.nu_max=0",
+            "physics.gravity=[6.667e-5, 0.0]",
+            "time.end=1.0",
+        ],
+    ),
+];
+
+/// The outcome of one channel flow.
+#[derive(Clone, Debug)]
+pub struct ChannelCheck {
+    /// The solver's time at the end (s).
+    pub time: f64,
+    /// RMS over fluid particles of u_sph - u_exact (m/s).
+    pub l2: f64,
+    /// The analytic peak (plug or centre-line) speed (m/s).
+    pub peak: f64,
+    /// Largest change of a particle-row mean speed over the last fifth of the run, as a fraction
+    /// of the peak: how steady the end state is.
+    pub drift: f64,
+    /// Particle spacing (m).
+    pub dp: f64,
+    /// The plug's edges (z, m) where the rows' stress eta_app(gamma_dot) gamma_dot crosses tau_y,
+    /// and the analytic edges; `None` without a yield stress.
+    pub plug: Option<((f64, f64), (f64, f64))>,
+}
+
+/// Mean z and u of each particle row (rows of spacing dp from `z0`), bottom to top.
+fn row_profile(p: &sph::particles::Particles, z0: f64, dp: f64) -> Vec<(f64, f64)> {
+    let mut rows: std::collections::BTreeMap<i64, (f64, f64, f64)> = Default::default();
+    for i in p.fluid_range() {
+        let k = ((p.pos[i].y - z0) / dp).floor() as i64;
+        let e = rows.entry(k).or_default();
+        e.0 += p.pos[i].y - z0;
+        e.1 += p.vel[i].x;
+        e.2 += 1.0;
+    }
+    rows.values().map(|(z, u, n)| (z / n, u / n)).collect()
+}
+
+/// Runs a channel-flow case (a fluid box between two plates, periodic in x, body force along x)
+/// to its `time.end` in memory and compares the particles' x velocities with
+/// [`hb_channel_exact`]; writes `channel.csv` (particle z, u, exact) and `channel.png` into `out`.
+pub fn channel(case: &Case, out: &Path, label: &str) -> Result<ChannelCheck> {
+    let (z0, gap, fluid) = match case.geometry.fluid.first() {
+        Some(FluidShape::Box {
+            min, max, fluid, ..
+        }) => (min[1], max[1] - min[1], case.fluids[fluid].clone()),
+        _ => bail!("the channel comparison needs a [[geometry.fluid]] box"),
+    };
+    let force = case.physics.gravity[0];
+    let (rho, k, n, tau_y) = (fluid.rho0, fluid.rho0 * fluid.nu, fluid.n, fluid.tau_y);
+    let rheology = crate::setup::rheology_of(&fluid);
+    let exact = |z: f64| hb_channel_exact(z, gap, force, rho, k, n, tau_y);
+    let setup = crate::setup::build(case)?;
+    let dp = case.dp;
+    let mut solver =
+        sph::solver::Solver::new(setup.config, setup.particles).map_err(|e| anyhow!("{e}"))?;
+    std::fs::create_dir_all(out)?;
+    let t_end = case.time.end;
+    while solver.time() < 0.8 * t_end - 1e-12 {
+        solver.step().map_err(|e| anyhow!("{e}"))?;
+    }
+    let before = row_profile(solver.particles(), z0, dp);
+    while solver.time() < t_end - 1e-12 {
+        solver.step().map_err(|e| anyhow!("{e}"))?;
+    }
+    let p = solver.particles();
+    let rows = row_profile(p, z0, dp);
+    let peak = exact(0.5 * gap);
+    let drift = rows
+        .iter()
+        .zip(&before)
+        .map(|(a, b)| (a.1 - b.1).abs())
+        .fold(0.0, f64::max)
+        / peak;
+    let mut sum2 = 0.0;
+    let mut pts = Vec::new();
+    let mut csv = String::from("z_m,u_sph_m_s,u_exact_m_s\n");
+    for i in p.fluid_range() {
+        let z = p.pos[i].y - z0;
+        let ue = exact(z);
+        sum2 += (p.vel[i].x - ue).powi(2);
+        pts.push((z, p.vel[i].x));
+        let _ = writeln!(csv, "{z:.6e},{:.6e},{ue:.6e}", p.vel[i].x);
+    }
+    let l2 = (sum2 / p.n_fluid() as f64).sqrt();
+    // The plug: rows whose shear stress from the profile, eta_app(du/dz) du/dz, is under tau_y;
+    // each edge interpolated where the stress crosses tau_y.
+    let plug = (tau_y > 0.0 && rows.len() > 4).then(|| {
+        let stress: Vec<f64> = (0..rows.len())
+            .map(|j| {
+                let (a, b) = (j.saturating_sub(1), (j + 1).min(rows.len() - 1));
+                let gd = (rows[b].1 - rows[a].1) / (rows[b].0 - rows[a].0);
+                rheology.nu(gd, rho) * rho * gd.abs()
+            })
+            .collect();
+        let mid = rows
+            .iter()
+            .enumerate()
+            .min_by(|a, b| {
+                (a.1 .0 - 0.5 * gap)
+                    .abs()
+                    .total_cmp(&(b.1 .0 - 0.5 * gap).abs())
+            })
+            .map(|x| x.0)
+            .unwrap_or(0);
+        let cross = |from: usize, step: isize| -> f64 {
+            let mut j = from as isize;
+            loop {
+                let next = j + step;
+                if next < 0 || next as usize >= rows.len() {
+                    return rows[j as usize].0;
+                }
+                let (sj, sn) = (stress[j as usize], stress[next as usize]);
+                if sn >= tau_y {
+                    let f = ((tau_y - sj) / (sn - sj)).clamp(0.0, 1.0);
+                    return rows[j as usize].0 + f * (rows[next as usize].0 - rows[j as usize].0);
+                }
+                j = next;
+            }
+        };
+        let y0 = tau_y / (rho * force);
+        (
+            (cross(mid, -1), cross(mid, 1)),
+            (0.5 * gap - y0, 0.5 * gap + y0),
+        )
+    });
+    std::fs::write(out.join("channel.csv"), csv)?;
+    let series = vec![
+        Series {
+            label: "analytic".into(),
+            points: (0..=200)
+                .map(|j| {
+                    let z = gap * j as f64 / 200.0;
+                    (z, exact(z))
+                })
+                .collect(),
+            line: true,
+            colour: 0,
+        },
+        Series {
+            label: "boomsph".into(),
+            points: pts,
+            line: false,
+            colour: 1,
+        },
+    ];
+    line_plot(
+        &out.join("channel.png"),
+        &format!("Channel flow, {label}, t = {:.3} s", solver.time()),
+        "z (m)",
+        "u (m/s)",
+        &series,
+        true,
+    )?;
+    Ok(ChannelCheck {
+        time: solver.time(),
+        l2,
+        peak,
+        drift,
+        dp,
+        plug,
+    })
+}
+
+/// Flatness of the interface between two stacked fluid boxes, from a run's final checkpoint.
+#[derive(Clone, Debug)]
+pub struct Interface {
+    /// The interface's initial height, the lower box's top (m).
+    pub z0: f64,
+    /// Per column of width 2 dp: (x of the column centre, highest particle of the lower fluid,
+    /// lowest particle of the upper fluid) (m).
+    pub columns: Vec<(f64, f64, f64)>,
+    /// Largest distance of a column's highest lower-fluid particle from its initial row
+    /// z0 - dp/2, or of its lowest upper-fluid particle from z0 + dp/2, in dp.
+    pub worst_dp: f64,
+}
+
+/// Measures the interface of a run whose first two fluid boxes are stacked (the second on the
+/// first, different fluids), in the final checkpoint.
+pub fn interface(run: &Path) -> Result<Interface> {
+    let case = crate::case::load_run_case(run)?;
+    let (lower, upper, z0, x0, x1) = match (case.geometry.fluid.first(), case.geometry.fluid.get(1))
+    {
+        (
+            Some(FluidShape::Box {
+                min, max, fluid, ..
+            }),
+            Some(FluidShape::Box { fluid: f2, .. }),
+        ) if fluid != f2 => (fluid.clone(), f2.clone(), max[1], min[0], max[0]),
+        _ => bail!("the interface measure needs two fluid boxes of different fluids"),
+    };
+    let names: Vec<&String> = case.fluids.keys().collect();
+    let idx = |n: &String| names.iter().position(|k| *k == n).expect("validated") as u8;
+    let (il, iu) = (idx(&lower), idx(&upper));
+    let (state, _) = crate::checkpoint::load(&run.join("checkpoint"))?;
+    let p = &state.particles;
+    let dp = case.dp;
+    let w = 2.0 * dp;
+    let n = ((x1 - x0) / w).floor().max(1.0) as usize;
+    let mut cols = vec![(f64::NEG_INFINITY, f64::INFINITY); n];
+    for i in p.fluid_range() {
+        let k = (((p.pos[i].x - x0) / w).floor().max(0.0) as usize).min(n - 1);
+        let z = p.pos[i].y;
+        if p.phase[i] == il {
+            cols[k].0 = cols[k].0.max(z);
+        } else if p.phase[i] == iu {
+            cols[k].1 = cols[k].1.min(z);
+        }
+    }
+    let columns: Vec<(f64, f64, f64)> = cols
+        .iter()
+        .enumerate()
+        .map(|(k, c)| (x0 + (k as f64 + 0.5) * w, c.0, c.1))
+        .collect();
+    let worst_dp = columns
+        .iter()
+        .map(|c| ((c.1 - (z0 - 0.5 * dp)).abs()).max((c.2 - (z0 + 0.5 * dp)).abs()) / dp)
+        .fold(0.0, f64::max);
+    Ok(Interface {
+        z0,
+        columns,
+        worst_dp,
+    })
+}
+
+/// One gravity-current front of the lock exchange.
+#[derive(Clone, Debug)]
+pub struct Front {
+    /// Gauge name.
+    pub name: String,
+    /// Front speed (m/s): least-squares slope of |x - x_gate| against t over the rows where the
+    /// front has travelled between 1 and 3 lock depths.
+    pub speed: f64,
+    /// Densimetric Froude number U / sqrt(g' H).
+    pub froude: f64,
+    /// Rows used.
+    pub samples: usize,
+    /// (t, travel) of every row (s, m).
+    pub travel: Vec<(f64, f64)>,
+}
+
+/// The lock exchange read back from its run folder: the gate at the first fluid box's right
+/// side, H its height, the densities of the two boxes; each `front` gauge's travel from the
+/// gate, its steady speed and Froude number. Writes `lock_exchange.csv` and `.png`.
+pub fn lock_exchange(run: &Path) -> Result<Vec<Front>> {
+    let case = crate::case::load_run_case(run)?;
+    let (gate, depth, rho1, rho2) = match (case.geometry.fluid.first(), case.geometry.fluid.get(1))
+    {
+        (
+            Some(FluidShape::Box {
+                min, max, fluid, ..
+            }),
+            Some(FluidShape::Box { fluid: f2, .. }),
+        ) => (
+            max[0],
+            max[1] - min[1],
+            case.fluids[fluid].rho0,
+            case.fluids[f2].rho0,
+        ),
+        _ => bail!("the lock exchange needs two fluid boxes side by side"),
+    };
+    let g = case.physics.gravity[1].abs();
+    let g_red = g * (rho1 - rho2).abs() / rho1.max(rho2);
+    let scale = (g_red * depth).sqrt();
+    let tab = Table::read(&run.join("gauges.csv"))?;
+    let t = tab.column("time_s")?;
+    let mut out = Vec::new();
+    let mut series = Vec::new();
+    let mut csv = String::from("gauge,time_s,travel_m\n");
+    for (k, gauge) in case.gauges.iter().enumerate() {
+        let Gauge::Front { name, .. } = gauge else {
+            continue;
+        };
+        let x = tab.column(&format!("{name}.front_m"))?;
+        let travel: Vec<(f64, f64)> = t
+            .iter()
+            .zip(&x)
+            .filter(|(_, x)| x.is_finite())
+            .map(|(t, x)| (*t, (x - gate).abs()))
+            .collect();
+        for (ti, d) in &travel {
+            let _ = writeln!(csv, "{name},{ti:.4},{d:.5}");
+        }
+        let fit: Vec<&(f64, f64)> = travel
+            .iter()
+            .filter(|(_, d)| *d >= depth && *d <= 3.0 * depth)
+            .collect();
+        let n = fit.len() as f64;
+        let (mt, md) = (
+            fit.iter().map(|p| p.0).sum::<f64>() / n,
+            fit.iter().map(|p| p.1).sum::<f64>() / n,
+        );
+        let sxx: f64 = fit.iter().map(|p| (p.0 - mt).powi(2)).sum();
+        let sxy: f64 = fit.iter().map(|p| (p.0 - mt) * (p.1 - md)).sum();
+        let speed = if fit.len() >= 3 { sxy / sxx } else { f64::NAN };
+        series.push(Series {
+            label: format!("{name} front"),
+            points: travel.clone(),
+            line: true,
+            colour: k % 6,
+        });
+        out.push(Front {
+            name: name.clone(),
+            speed,
+            froude: speed / scale,
+            samples: fit.len(),
+            travel,
+        });
+    }
+    if out.is_empty() {
+        bail!("the lock exchange needs `front` gauges");
+    }
+    let t_end = t.last().copied().unwrap_or(1.0);
+    series.push(Series {
+        label: "Benjamin: Fr = 0.5".into(),
+        points: vec![(0.0, 0.0), (t_end, 0.5 * scale * t_end)],
+        line: true,
+        colour: 5,
+    });
+    std::fs::write(run.join("lock_exchange.csv"), csv)?;
+    line_plot(
+        &run.join("lock_exchange.png"),
+        &format!(
+            "Lock exchange, dp = {} m: front travel from the gate",
+            case.dp
+        ),
+        "t (s)",
+        "travel (m)",
+        &series,
+        false,
+    )?;
+    Ok(out)
 }
 
 /// A wall-pressure probe of the corner test.

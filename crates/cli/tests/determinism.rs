@@ -29,6 +29,48 @@ fn periodic_runs_agree_bit_for_bit() {
     threads_agree(&c, "periodic");
 }
 
+/// Two liquids, one of them HBP (viscosities that follow the shear, carried between steps).
+fn coarse_two_phase(end: f64) -> boomsph::case::Case {
+    common::builtin(
+        "lock-exchange",
+        &[
+            "dp=0.02",
+            &format!("time.end={end}"),
+            "time.output=0.01",
+            "fluids.lighter.tau_y=0.05",
+            "fluids.lighter.m=20",
+        ],
+    )
+}
+
+#[test]
+fn two_phase_hbp_runs_agree_bit_for_bit() {
+    threads_agree(&coarse_two_phase(0.12), "two_phase");
+}
+
+#[test]
+fn two_phase_hbp_resume_continues_bit_for_bit() {
+    let d_full = common::run_dir("resume_full_two_phase");
+    common::run_case(&coarse_two_phase(0.06), &d_full, 2, false);
+    let d = common::run_dir("resume_split_two_phase");
+    common::run_case(&coarse_two_phase(0.03), &d, 2, false);
+    let resumed = common::run_case(&coarse_two_phase(0.06), &d, 2, true);
+    assert_eq!(resumed["status"], "finished");
+    let (a, _) = boomsph::checkpoint::load(&d_full.join("checkpoint")).unwrap();
+    let (b, _) = boomsph::checkpoint::load(&d.join("checkpoint")).unwrap();
+    // The viscosities really vary (the HBP phase is sheared), and they are restored exactly.
+    let p = &a.particles;
+    let (lo, hi) = p
+        .fluid_range()
+        .map(|i| p.nu[i])
+        .fold((f64::INFINITY, 0.0f64), |(l, h), v| (l.min(v), h.max(v)));
+    assert!(hi > 2.0 * lo, "viscosities {lo:.3e}..{hi:.3e}");
+    assert_eq!(
+        a, b,
+        "resumed two-phase state differs from the uninterrupted run"
+    );
+}
+
 fn threads_agree(c: &boomsph::case::Case, label: &str) {
     let d1 = common::run_dir(&format!("threads_1_{label}"));
     let d2 = common::run_dir(&format!("threads_2_{label}"));

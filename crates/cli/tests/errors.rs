@@ -120,6 +120,36 @@ fn bad_cases_are_rejected_with_clear_messages() {
         &[],
         &["geometry.fluid", "no fluid"],
     );
+    check_case(
+        &dir,
+        GOOD,
+        &["fluids.water.n=0.5"],
+        &["fluids.water.nu_max", "shear-thinning"],
+    );
+    check_case(
+        &dir,
+        GOOD,
+        &["fluids.water.tau_y=1", "fluids.water.m=0"],
+        &["fluids.water.m", "tau_y"],
+    );
+    check_case(
+        &dir,
+        GOOD,
+        &["fluids.water.tau_y=1", "physics.viscosity=artificial"],
+        &["fluids.water", "laminar"],
+    );
+    check_case(
+        &dir,
+        GOOD,
+        &["fluids.water.n=7"],
+        &["fluids.water.n", "0.1 to 3"],
+    );
+    check_case(
+        &dir,
+        GOOD,
+        &["geometry.fluid.0.fluid=crude"],
+        &["geometry.fluid[0].fluid", "crude", "light-oil"],
+    );
     check_case(&dir, "this is not toml", &[], &["case.toml", "line 1"]);
     let (code, out) = boomsph(&["check", "no-such-case"], &dir);
     assert_eq!(code, 1);

@@ -3,16 +3,24 @@
 //! P = B [(rho/rho0)^gamma - 1], B = c0^2 rho0 / gamma.
 
 use crate::math::Real;
+use crate::rheology::Rheology;
 
-/// A fluid phase: its name, equation of state and (Newtonian) kinematic viscosity.
+/// A fluid phase: its name, equation of state and rheology.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Phase {
     /// Name, e.g. "water".
     pub name: String,
     /// Equation of state.
     pub eos: Tait,
-    /// Kinematic viscosity nu (m^2/s) used by the laminar viscous term.
-    pub nu: Real,
+    /// Viscosity law of the laminar viscous term.
+    pub rheology: Rheology,
+}
+
+impl Phase {
+    /// Kinematic viscosity (m^2/s) at rest (zero shear), the value particles start with.
+    pub fn nu_at_rest(&self) -> Real {
+        self.rheology.nu(0.0, self.eos.rho0)
+    }
 }
 
 /// Tait equation of state of one phase.

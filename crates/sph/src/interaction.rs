@@ -30,7 +30,7 @@ pub struct Rates {
     pub acc: Vector,
     /// Density rate d rho/dt (kg/m^3/s).
     pub drho: Real,
-    /// Velocity gradient (1/s), for the SPS stress.
+    /// Velocity gradient (1/s), for the SPS stress and the shear rate of non-Newtonian phases.
     pub grad_v: Tensor,
     /// Largest v_ab . r_ab / (r_ab^2 + eta^2) over this particle's neighbours (1/s).
     pub visc: Real,
@@ -58,6 +58,7 @@ pub struct Packed {
     txz: Vec<f32>,
     tzz: Vec<f32>,
     phase: Vec<f32>,
+    nu: Vec<f32>,
 }
 
 const PAD: usize = 8;
@@ -102,6 +103,7 @@ impl Packed {
             eos(i).pressure(p.rho[i]) as f32
         });
         fill(&mut self.phase, n, -1.0, |i| p.phase[i] as f32);
+        fill(&mut self.nu, n, 0.0, |i| p.nu[i] as f32);
         if sps {
             fill(&mut self.txx, n, 0.0, |i| p.sps_tau[i].xx as f32);
             fill(&mut self.txz, n, 0.0, |i| p.sps_tau[i].xz as f32);
@@ -145,8 +147,6 @@ impl Packed {
 pub struct PhaseConst {
     /// Reference density (kg/m^3).
     pub rho0: Real,
-    /// Kinematic viscosity (m^2/s).
-    pub nu: Real,
     /// rho0 g / B (1/m).
     pub rho0_g_over_b: Real,
     /// 1/gamma.
@@ -186,6 +186,9 @@ pub struct Context<'a> {
     pub walls: WallModel,
     /// Per-phase constants.
     pub pc: &'a [PhaseConst],
+    /// Sum the velocity gradient (`Rates::grad_v`) even without SPS: a non-Newtonian phase
+    /// needs its shear rate.
+    pub grad: bool,
 }
 
 /// Eight consecutive values starting at `j`.
@@ -276,7 +279,9 @@ impl Context<'_> {
         let phase_a_s = pk.phase[a];
         let phase_a = f32x8::splat(phase_a_s);
         let pca = self.pc[phase_a_s as usize];
-        let nu4 = f32x8::splat((4.0 * pca.nu) as f32);
+        let nu_a = f32x8::splat(pk.nu[a]);
+        let tiny = f32x8::splat(1e-30);
+        let grad = VISC == VISC_LAMINAR_SPS || (VISC == VISC_LAMINAR && self.grad);
         let avisc = f32x8::splat((2.0 * self.alpha * self.c0 * h) as f32);
         let (txx_a, txz_a, tzz_a) = (
             f32x8::splat(pk.txx[a]),
@@ -301,7 +306,9 @@ impl Context<'_> {
             if WALL && !fluid_block {
                 break;
             }
-            self.cells.for_each_span(ix, iz, fluid_block, |sp| {
+            // The spans as a small array and a plain loop: one copy of the body (the closure
+            // form is called from seven sites, and LLVM stops inlining it once it is this big).
+            for &sp in self.cells.spans(ix, iz, fluid_block).as_slice() {
                 // z_a - z_b = (offsets within the cells) + (whole rows between them).
                 let row_dz = za + kl.cell * f32x8::splat(sp.drow as f32);
                 let cxs = cxa + f32x8::splat(sp.shift as f32);
@@ -348,13 +355,25 @@ impl Context<'_> {
                         ax -= s * gw.0;
                         az -= s * gw.1;
                     } else {
-                        let s = viscosity::laminar_factor(
+                        // Fluid pairs: the pair viscosity of the two particles. Against a
+                        // boundary particle the fluid particle's own viscosity (from either
+                        // side: a boundary particle sees its fluid neighbour's), for which the
+                        // pair form is Lo-Shao's.
+                        let nu_b = if WALL || fluid_block {
+                            load(&pk.nu, j)
+                        } else {
+                            nu_a
+                        };
+                        let nu_x = if WALL { nu_b } else { nu_a };
+                        let s = viscosity::pair_laminar_factor(
                             m_b,
-                            nu4,
+                            nu_x,
+                            nu_b,
                             r_dot_gw,
                             inv_r2_eta2,
                             rho_a,
                             rho_b,
+                            tiny,
                         );
                         ax += s * dvv.0;
                         az += s * dvv.1;
@@ -368,13 +387,13 @@ impl Context<'_> {
                         let (sx, sz) = sps::sps_acc(m_b, tau, gw);
                         ax += sx;
                         az += sz;
-                        if !WALL {
-                            let nv = -vol_b;
-                            gxx += nv * dvv.0 * gw.0;
-                            gxz += nv * dvv.0 * gw.1;
-                            gzx += nv * dvv.1 * gw.0;
-                            gzz += nv * dvv.1 * gw.1;
-                        }
+                    }
+                    if grad && !WALL {
+                        let nv = -vol_b;
+                        gxx += nv * dvv.0 * gw.0;
+                        gxz += nv * dvv.0 * gw.1;
+                        gzx += nv * dvv.1 * gw.0;
+                        gzz += nv * dvv.1 * gw.1;
                     }
                     if WALL {
                     } else if fluid_block {
@@ -403,7 +422,7 @@ impl Context<'_> {
                     }
                     j += 8;
                 }
-            });
+            }
         }
         let mut drho = rho_a_s as Real * div.reduce_add() as Real;
         // Under DBC, DualSPHysics drops the diffusion term of a fluid particle next to a wall.

@@ -1,5 +1,5 @@
 //! `sph`: a 2D weakly-compressible SPH solver (Wendland kernel, Tait EOS, Symplectic Position
-//! Verlet, delta-SPH, laminar + SPS viscosity, dynamic boundary particles).
+//! Verlet, delta-SPH, laminar + SPS viscosity, Newtonian and HBP phases, DBC and mDBC walls).
 //!
 //! The library knows nothing of files or terminals: callers build [`particles::Particles`] and a
 //! [`solver::SolverConfig`], step a [`solver::Solver`], and read probes from [`probes`].
@@ -18,4 +18,5 @@ pub mod neighbors;
 pub mod particles;
 pub mod probes;
 pub mod relax;
+pub mod rheology;
 pub mod solver;

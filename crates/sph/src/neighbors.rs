@@ -230,6 +230,7 @@ impl CellList {
     /// The candidate neighbours among `block` particles (boundary or fluid) in the 3x3 cells
     /// around the interior cell `(ix, iz)`: one contiguous range per row, or two per row for an
     /// edge column of a periodic grid.
+    #[inline(always)]
     pub fn spans(&self, ix: usize, iz: usize, fluid: bool) -> Spans {
         let mut out = Spans {
             items: [Span::default(); 6],

@@ -52,6 +52,10 @@ pub struct Particles {
     /// Sub-particle-scale stress over density squared, tau/rho^2 (m^2/s^2 per kg/m^3), carried
     /// from one force evaluation to the next (Dalrymple and Rogers 2006, as in DualSPHysics).
     pub sps_tau: Vec<SymTensor>,
+    /// Kinematic viscosity of the laminar term (m^2/s): the phase's nu, or for a non-Newtonian
+    /// phase the apparent viscosity at the shear rate of the previous force evaluation. The
+    /// solver sets it at the start of a run.
+    pub nu: Vec<Real>,
 }
 
 /// One particle's initial data, used to build [`Particles`].
@@ -98,6 +102,7 @@ impl Particles {
                 p.object.push(q.object);
             }
             p.sps_tau.push(SymTensor::ZERO);
+            p.nu.push(0.0);
         }
         p
     }
@@ -137,6 +142,7 @@ impl Particles {
         permute_vec(&mut self.ghost, &perm[..nb], &mut scratch.v);
         permute_vec(&mut self.object, &perm[..nb], &mut scratch.u16s);
         permute_vec(&mut self.sps_tau, perm, &mut scratch.t);
+        permute_vec(&mut self.nu, perm, &mut scratch.r);
     }
 }
 

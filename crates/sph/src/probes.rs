@@ -124,13 +124,26 @@ pub fn surface_elevation(s: &Solver, x: Real, z_min: Real, z_max: Real) -> Optio
     None
 }
 
-/// Surge-front position (m): the largest x + dp/2 over fluid particles with z <= `z_max`
-/// (the edge of the particle's own volume, not its centre). None if no fluid particle qualifies.
-pub fn surge_front(s: &Solver, z_max: Real) -> Option<Real> {
+/// Surge-front position (m): the largest x + dp/2 over fluid particles with
+/// `z_min <= z <= z_max` (the edge of the particle's own volume, not its centre), only those of
+/// phase `phase` when given; with `leftward` the smallest x - dp/2 instead (a front moving
+/// toward -x). None if no fluid particle qualifies.
+pub fn surge_front(
+    s: &Solver,
+    z_min: Real,
+    z_max: Real,
+    phase: Option<u8>,
+    leftward: bool,
+) -> Option<Real> {
     let p = s.particles();
     let half = 0.5 * s.config().dp;
-    p.fluid_range()
-        .filter(|&i| p.pos[i].y <= z_max)
-        .map(|i| p.pos[i].x + half)
-        .reduce(Real::max)
+    let sel = p.fluid_range().filter(|&i| {
+        let z = p.pos[i].y;
+        z >= z_min && z <= z_max && phase.is_none_or(|k| p.phase[i] == k)
+    });
+    if leftward {
+        sel.map(|i| p.pos[i].x - half).reduce(Real::min)
+    } else {
+        sel.map(|i| p.pos[i].x + half).reduce(Real::max)
+    }
 }

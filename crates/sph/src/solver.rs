@@ -8,12 +8,13 @@
 use crate::boundary::{dbc, mdbc, Slip, WallModel};
 use crate::eos::Phase;
 use crate::forces::{sps, DensityDiffusion, Viscosity};
-use crate::integrate::{corrector_density, StepLimits, TimeStepControl};
+use crate::integrate::{self, corrector_density, StepLimits, TimeStepControl};
 use crate::interaction::{self, Context, Packed, PhaseConst, Rates};
 use crate::kernel::Wendland;
 use crate::math::{Aabb, Real, Vector};
 use crate::neighbors::CellList;
 use crate::particles::{permute_vec, Particles};
+use crate::rheology;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
@@ -158,16 +159,28 @@ pub struct Solver {
     buf_r: Vec<Real>,
     phase_const: Vec<PhaseConst>,
     wall_state: Vec<mdbc::BoundaryState>,
+    /// Some phase is non-Newtonian (and the viscosity laminar): viscosities follow the shear.
+    non_newtonian: bool,
     timers: StageTimers,
 }
 
 impl Solver {
-    /// A solver at t = 0 for these particles.
-    pub fn new(config: SolverConfig, particles: Particles) -> Result<Self, SolverError> {
+    /// A solver at t = 0 for these particles; every particle starts with its phase's viscosity at
+    /// rest, and the first step is no longer than the viscous limit that gives.
+    pub fn new(config: SolverConfig, mut particles: Particles) -> Result<Self, SolverError> {
+        for (nu, ph) in particles.nu.iter_mut().zip(&particles.phase) {
+            *nu = config.phases[*ph as usize].nu_at_rest();
+        }
+        let nu_max = particles.nu[particles.n_bound..]
+            .iter()
+            .fold(0.0, |a: Real, b| a.max(*b));
         let state = SolverState {
             time: 0.0,
             step: 0,
-            dt_next: config.dt_initial,
+            dt_next: config
+                .dt_initial
+                .min(integrate::viscous_dt(config.h, nu_max))
+                .min(config.time_step.dt_max),
             particles,
         };
         Self::from_state(config, state)
@@ -187,11 +200,12 @@ impl Solver {
             .iter()
             .map(|p| PhaseConst {
                 rho0: p.eos.rho0,
-                nu: p.nu,
                 rho0_g_over_b: p.eos.rho0 * g / p.eos.b,
                 inv_gamma: 1.0 / p.eos.gamma,
             })
             .collect();
+        let non_newtonian = !matches!(config.viscosity, Viscosity::Artificial { .. })
+            && config.phases.iter().any(|p| !p.rheology.is_newtonian());
         let mut s = Solver {
             config,
             kernel,
@@ -210,6 +224,7 @@ impl Solver {
             buf_r: Vec::new(),
             phase_const,
             wall_state: Vec::new(),
+            non_newtonian,
             timers: StageTimers::default(),
         };
         s.check()?;
@@ -411,22 +426,20 @@ impl Solver {
         self.step += 1;
         self.last_dt = dt;
         let ts = self.config.time_step;
-        self.dt_next = ts.dt(lim_p, self.kernel.h, self.config.c0).min(ts.dt(
-            lim_c,
-            self.kernel.h,
-            self.config.c0,
-        ));
+        let (h, c0) = (self.kernel.h, self.config.c0);
+        self.dt_next = ts.dt(lim_p, h, c0).min(ts.dt(lim_c, h, c0));
+        let dt_flow = ts.dt_flow(lim_p, h, c0).min(ts.dt_flow(lim_c, h, c0));
         self.timers.integrate += t0.elapsed();
 
         let t0 = Instant::now();
         let r = self.check();
         self.timers.checks += t0.elapsed();
         r?;
-        if self.dt_next < ts.dt_min {
+        if dt_flow < ts.dt_min {
             return Err(SolverError::TimeStepTooSmall {
                 step: self.step,
                 time: self.time,
-                dt: self.dt_next,
+                dt: dt_flow,
                 dt_min: ts.dt_min,
             });
         }
@@ -464,6 +477,7 @@ impl Solver {
             &self.cells,
             self.kernel.h,
             &self.phase_const,
+            self.non_newtonian,
         );
         let p = &self.particles;
         let acc = interaction::wall_forces(&ctx, p.n_bound, visc);
@@ -543,6 +557,7 @@ impl Solver {
             &self.cells,
             self.kernel.h,
             &self.phase_const,
+            self.non_newtonian,
         );
         let p = &self.particles;
         let pc = &self.phase_const;
@@ -583,9 +598,28 @@ impl Solver {
             &self.cells,
             self.kernel.h,
             &self.phase_const,
+            self.non_newtonian,
         );
         let nb = p.n_bound;
         interaction::compute_rates(&ctx, nb, p.len(), visc, diff, &mut self.rates);
+        if self.non_newtonian {
+            let rates = &self.rates;
+            let phases = &self.config.phases;
+            let p = &mut self.particles;
+            let phase = &p.phase;
+            p.nu[nb..]
+                .par_iter_mut()
+                .enumerate()
+                .with_min_len(1024)
+                .for_each(|(k, nu)| {
+                    let i = nb + k;
+                    let ph = &phases[phase[i] as usize];
+                    if !ph.rheology.is_newtonian() {
+                        let gd = rheology::shear_rate(rates[i].grad_v);
+                        *nu = ph.rheology.nu(gd, ph.eos.rho0);
+                    }
+                });
+        }
         if let Viscosity::LaminarSps { cs, ci } = self.config.viscosity {
             let dp = self.config.dp;
             let rates = &self.rates;
@@ -604,18 +638,20 @@ impl Solver {
         let lim = self.rates[nb..]
             .par_iter()
             .zip(self.particles.vel[nb..].par_iter())
+            .zip(self.particles.nu[nb..].par_iter())
             .with_min_len(4096)
-            .map(|(r, v)| StepLimits {
+            .map(|((r, v), nu)| StepLimits {
                 acc_max: r.acc.length_squared(),
                 vel_max: v.length_squared(),
                 visc_max: r.visc,
+                nu_max: *nu,
             })
             .reduce(StepLimits::default, StepLimits::max);
         self.timers.integrate += t0.elapsed();
         StepLimits {
             acc_max: lim.acc_max.sqrt(),
             vel_max: lim.vel_max.sqrt(),
-            visc_max: lim.visc_max,
+            ..lim
         }
     }
 }
@@ -636,6 +672,7 @@ fn context<'a>(
     cells: &'a CellList,
     h: Real,
     pc: &'a [PhaseConst],
+    grad: bool,
 ) -> Context<'a> {
     Context {
         packed,
@@ -650,5 +687,6 @@ fn context<'a>(
         gravity_dir: config.gravity.normalize_or_zero(),
         walls: config.walls,
         pc,
+        grad,
     }
 }

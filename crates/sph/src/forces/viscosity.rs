@@ -1,4 +1,5 @@
-//! Viscous terms: Monaghan's artificial viscosity and the laminar term of Lo and Shao (2002).
+//! Viscous terms: Monaghan's artificial viscosity and the laminar term of Lo and Shao (2002),
+//! the latter with a pair viscosity for particles of different viscosity (two phases, HBP).
 
 use crate::math::{Lane, Real};
 
@@ -52,6 +53,30 @@ pub fn laminar_factor<T: Lane>(
     m_b * nu4 * r_dot_gw * inv_r2_eta2 / (rho_a + rho_b)
 }
 
+/// Laminar viscosity between particles of different kinematic viscosities nu_a, nu_b (m^2/s):
+/// the factor s of one pair such that its acceleration is `s v_ab`,
+/// s = 4 m_b nu_a nu_b (r_ab . grad_a W_ab) / ((rho_a nu_a + rho_b nu_b)(r_ab^2 + eta^2)).
+/// This is the Morris et al. (1997) form sum_b m_b (2 mu_ab)/(rho_a rho_b) (r . gw)/(r^2 + eta^2) v_ab
+/// with the harmonic mean mu_ab = 2 mu_a mu_b/(mu_a + mu_b) of the dynamic viscosities
+/// mu = rho nu (Hu and Adams 2006), which keeps the shear stress continuous across an interface
+/// between fluids of very different viscosity; for nu_a = nu_b it is exactly [`laminar_factor`].
+/// A pair with nu_a = nu_b = 0 gives 0.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn pair_laminar_factor<T: Lane>(
+    m_b: T,
+    nu_a: T,
+    nu_b: T,
+    r_dot_gw: T,
+    inv_r2_eta2: T,
+    rho_a: T,
+    rho_b: T,
+    tiny: T,
+) -> T {
+    T::splat(4.0) * m_b * nu_a * nu_b * r_dot_gw * inv_r2_eta2
+        / (rho_a * nu_a + rho_b * nu_b + tiny)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -74,6 +99,26 @@ mod tests {
         assert!(art.dot(v_ab) < 0.0);
         // Separating particles feel no artificial viscosity.
         assert_eq!(artificial_factor(0.4, a2, 1e-3, inv, 1000.0, 1000.0), 0.0);
+    }
+
+    /// Equal viscosities give the Lo-Shao factor; the pair forces m_a s_ab and m_b s_ba cancel;
+    /// a very viscous neighbour does not make the pair viscosity exceed twice the smaller one.
+    #[test]
+    fn pair_viscosity() {
+        let (mb, ma, rdg, inv, ra, rb) = (0.4, 0.34, -2.0e3, 1e4, 1001.0, 999.0);
+        let same = pair_laminar_factor(mb, 1e-6, 1e-6, rdg, inv, ra, rb, 0.0);
+        let lo_shao = laminar_factor(mb, 4e-6, rdg, inv, ra, rb);
+        assert!((same - lo_shao).abs() < 1e-12 * lo_shao.abs());
+        let ab = ma * pair_laminar_factor(mb, 1e-6, 3e-2, rdg, inv, ra, rb, 0.0);
+        let ba = mb * pair_laminar_factor(ma, 3e-2, 1e-6, rdg, inv, rb, ra, 0.0);
+        assert!((ab - ba).abs() < 1e-12 * ab.abs());
+        let water = laminar_factor(mb, 4e-6, rdg, inv, 1000.0, 1000.0);
+        let mixed = pair_laminar_factor(mb, 1e-6, 3e-2, rdg, inv, 1000.0, 1000.0, 0.0);
+        assert!(mixed.abs() < 2.0 * water.abs() && mixed.abs() > water.abs());
+        assert_eq!(
+            pair_laminar_factor(mb, 0.0, 0.0, rdg, inv, ra, rb, 1e-30),
+            0.0
+        );
     }
 
     /// Laminar term against the continuum: for a shear flow v_x = G z on a lattice the SPH
