@@ -84,6 +84,14 @@ pub struct Case {
     pub limits: Limits,
 }
 
+impl Case {
+    /// The phase index particles of fluid `name` carry: its position among the case's fluids
+    /// (in `fluids` order), which is also the order of the solver's phase table.
+    pub fn phase_index(&self, name: &str) -> Option<u8> {
+        self.fluids.keys().position(|k| k == name).map(|k| k as u8)
+    }
+}
+
 /// Time settings.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]

@@ -99,9 +99,8 @@ pub fn gauge_row(case: &Case, s: &Solver) -> String {
                 ..
             } => {
                 let phase = (!fluid.is_empty())
-                    .then(|| case.fluids.keys().position(|k| k == fluid))
-                    .flatten()
-                    .map(|k| k as u8);
+                    .then(|| case.phase_index(fluid))
+                    .flatten();
                 let f = probes::surge_front(s, *z_min, *z_max, phase, direction == "left");
                 let _ = write!(row, ",{}", num(f));
             }

@@ -318,12 +318,7 @@ pub fn build(c: &Case) -> Result<Setup> {
     }
     let mut warnings = Vec::new();
     let phase_names: Vec<String> = c.fluids.keys().cloned().collect();
-    let phase_of = |name: &str| {
-        phase_names
-            .iter()
-            .position(|n| n == name)
-            .expect("validated") as u8
-    };
+    let phase_of = |name: &str| c.phase_index(name).expect("validated");
     let g = Vector::new(c.physics.gravity[0], c.physics.gravity[1]);
     let gmag = g.length();
     // The initial hydrostatic densities use gravity's downward component only.
@@ -577,13 +572,13 @@ pub fn build(c: &Case) -> Result<Setup> {
             .fold(0.0, f64::max)
     }
     let rho0s: Vec<Real> = phases.iter().map(|p| p.eos.rho0).collect();
-    let overburden = |si: usize, x: Real, d: usize| stacked(&shapes, &rho0s, g_down, dp, si, x, d);
+    let overburden = |si: usize, x: Real| stacked(&shapes, &rho0s, g_down, dp, si, x, 0);
     let fluid: Vec<ParticleInit> = fluid_unique
         .iter()
         .map(|(p, si)| {
             let s = &shapes[*si];
             let eos = phases[s.phase as usize].eos;
-            let load = eos.rho0 * g_down * (s.surface - p.y).max(0.0) + overburden(*si, p.x, 0);
+            let load = eos.rho0 * g_down * (s.surface - p.y).max(0.0) + overburden(*si, p.x);
             let rho = eos.density(load);
             ParticleInit {
                 pos: *p,
@@ -614,7 +609,7 @@ pub fn build(c: &Case) -> Result<Setup> {
                 .map(|(si, s)| {
                     let x = p.x.clamp(s.xmin, s.xmax);
                     phases[s.phase as usize].eos.rho0 * g_down * (s.surface - p.y)
-                        + overburden(si, x, 0)
+                        + overburden(si, x)
                 })
                 .fold(0.0, f64::max);
             let rho = weos.density(load);

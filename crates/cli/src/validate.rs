@@ -426,6 +426,21 @@ fn tank_gap(run: &Path, case: &Case, h_top: f64) -> Result<f64> {
     Ok(total / face.len() as f64)
 }
 
+/// A solver at t = 0 for `case`, without a run folder (for the comparisons that sample the
+/// state at set times).
+fn in_memory_solver(case: &Case) -> Result<sph::solver::Solver> {
+    let setup = crate::setup::build(case)?;
+    sph::solver::Solver::new(setup.config, setup.particles).map_err(|e| anyhow!("{e}"))
+}
+
+/// Steps `solver` until its time reaches `t` (s), the first step at or after it.
+fn advance(solver: &mut sph::solver::Solver, t: f64) -> Result<()> {
+    while solver.time() < t - 1e-12 {
+        solver.step().map_err(|e| anyhow!("{e}"))?;
+    }
+    Ok(())
+}
+
 /// The analytic transient Poiseuille profile (m/s) between plates at z = 0 and z = `gap` (m),
 /// started from rest by a body force `force` (m/s^2) in a fluid of kinematic viscosity `nu`
 /// (m^2/s) (Morris, Fox and Zhu 1997, eq. 21): the steady parabola F z (L - z) / (2 nu) minus the
@@ -471,18 +486,14 @@ pub fn poiseuille(case: &Case, times: &[f64], out: &Path) -> Result<Vec<ProfileC
         _ => bail!("the Poiseuille comparison needs a [[geometry.fluid]] box"),
     };
     let force = case.physics.gravity[0];
-    let setup = crate::setup::build(case)?;
-    let mut solver =
-        sph::solver::Solver::new(setup.config, setup.particles).map_err(|e| anyhow!("{e}"))?;
+    let mut solver = in_memory_solver(case)?;
     std::fs::create_dir_all(out)?;
     let steady_peak = force * gap * gap / (8.0 * nu);
     let mut checks = Vec::new();
     let mut series = Vec::new();
     let mut csv = String::from("time_s,z_m,u_sph_m_s,u_exact_m_s\n");
     for (k, &t) in times.iter().enumerate() {
-        while solver.time() < t - 1e-12 {
-            solver.step().map_err(|e| anyhow!("{e}"))?;
-        }
+        advance(&mut solver, t)?;
         let time = solver.time();
         let p = solver.particles();
         let mut sum2 = 0.0;
@@ -626,19 +637,13 @@ pub fn channel(case: &Case, out: &Path, label: &str) -> Result<ChannelCheck> {
     let (rho, k, n, tau_y) = (fluid.rho0, fluid.rho0 * fluid.nu, fluid.n, fluid.tau_y);
     let rheology = crate::setup::rheology_of(&fluid);
     let exact = |z: f64| hb_channel_exact(z, gap, force, rho, k, n, tau_y);
-    let setup = crate::setup::build(case)?;
     let dp = case.dp;
-    let mut solver =
-        sph::solver::Solver::new(setup.config, setup.particles).map_err(|e| anyhow!("{e}"))?;
+    let mut solver = in_memory_solver(case)?;
     std::fs::create_dir_all(out)?;
     let t_end = case.time.end;
-    while solver.time() < 0.8 * t_end - 1e-12 {
-        solver.step().map_err(|e| anyhow!("{e}"))?;
-    }
+    advance(&mut solver, 0.8 * t_end)?;
     let before = row_profile(solver.particles(), z0, dp);
-    while solver.time() < t_end - 1e-12 {
-        solver.step().map_err(|e| anyhow!("{e}"))?;
-    }
+    advance(&mut solver, t_end)?;
     let p = solver.particles();
     let rows = row_profile(p, z0, dp);
     let peak = exact(0.5 * gap);
@@ -765,8 +770,7 @@ pub fn interface(run: &Path) -> Result<Interface> {
         ) if fluid != f2 => (fluid.clone(), f2.clone(), max[1], min[0], max[0]),
         _ => bail!("the interface measure needs two fluid boxes of different fluids"),
     };
-    let names: Vec<&String> = case.fluids.keys().collect();
-    let idx = |n: &String| names.iter().position(|k| *k == n).expect("validated") as u8;
+    let idx = |n: &String| case.phase_index(n).expect("validated");
     let (il, iu) = (idx(&lower), idx(&upper));
     let (state, _) = crate::checkpoint::load(&run.join("checkpoint"))?;
     let p = &state.particles;

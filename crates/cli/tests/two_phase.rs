@@ -37,8 +37,9 @@ fn oil_over_water_stays_at_rest() {
     }
     assert!(n >= 20);
     // The speed bound, 0.005 sqrt(g H), is NOT met (docs/validation.md section 10: the
-    // oil's free-surface corners reach 0.04 to 0.05 m/s, 1.3% to 1.6% of sqrt(g H)); this checks
-    // the core issue's still-water bound, 0.02 sqrt(g H), so that a worse state fails.
+    // free-surface corners at the side walls reach 0.04 to 0.05 m/s, 1.3% to 1.6% of
+    // sqrt(g H), as one-phase still water with mDBC does); this checks the core issue's
+    // still-water bound, 0.02 sqrt(g H), so that a worse state fails.
     let vmax = summary["metrics"]["max_fluid_speed_over_outputs_m_s"]
         .as_f64()
         .unwrap();
@@ -68,8 +69,7 @@ fn oil_over_water_stays_at_rest() {
 /// Validation 3, power-law fluids at full resolution (40 particles across the gap), against the
 /// analytic steady profiles (validate::hb_channel_exact). Tolerance (the issue's): RMS error
 /// under 3% of the peak speed. The shear-thinning fluid's cap nu_max = 10 times its wall viscosity
-/// changes the analytic profile by 0.05% of the peak (docs/validation.md). A Newtonian law in
-/// place of the power law would miss by 20% (n = 0.5) and 10% (n = 1.5) of the peak.
+/// changes the analytic profile by 0.05% of the peak (docs/validation.md).
 #[test]
 fn power_law_channel_flows_match_the_analytic_profiles() {
     for (name, sets) in &boomsph::validate::CHANNEL_VARIANTS[1..] {
@@ -145,10 +145,9 @@ fn library_fluids_and_overrides() {
 
 /// Validation 2 at CI resolution (dp = 0.02 m, 10 particles over the depth; the docs also run
 /// H/15 and H/20). Reference: Benjamin (1968), Fr = U / sqrt(g' H) = 0.5 for each front of a
-/// full-depth lock exchange in the inviscid limit; accepted 0.42 to 0.55 (the range:
-/// experiments at finite Reynolds number give 0.44 to 0.48). U is fitted between 1 and 3 lock
-/// depths of travel. Without the density difference nothing moves; with a wrong pressure
-/// formulation at the interface, or with coefh 1.0, the floor current runs at Fr 0.2 to 0.35.
+/// full-depth lock exchange in the inviscid limit; accepted 0.42 to 0.55 (the range). U is fitted between 1 and 3 lock
+/// depths of travel. With coefh 1.0 or 1.2 the floor current runs at Fr 0.22 and 0.33 at
+/// dp = H/15 (docs/validation.md section 11), so the check does discriminate.
 #[test]
 fn lock_exchange_fronts_run_at_benjamins_speed() {
     let c = common::builtin("lock-exchange", &["dp=0.02"]);

@@ -65,12 +65,6 @@ impl Tait {
     pub fn density(&self, p: Real) -> Real {
         self.rho0 * (1.0 + p / self.b).max(0.0).powf(1.0 / self.gamma)
     }
-
-    /// Hydrostatic density (kg/m^3) at depth `depth` (m) below a free surface, gravity `g` (m/s^2):
-    /// rho0 (1 + rho0 g depth / B)^(1/gamma).
-    pub fn hydrostatic_density(&self, depth: Real, g: Real) -> Real {
-        self.density(self.rho0 * g * depth)
-    }
 }
 
 #[cfg(test)]
@@ -94,7 +88,7 @@ mod tests {
             let rho = e.density(p);
             assert!((e.pressure(rho) - p).abs() < 1e-6 * e.b);
         }
-        let rho = e.hydrostatic_density(1.0, 9.81);
+        let rho = e.density(1000.0 * 9.81 * 1.0);
         assert!((e.pressure(rho) - 9810.0).abs() < 1e-6);
     }
 }

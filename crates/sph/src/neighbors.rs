@@ -244,7 +244,9 @@ impl CellList {
     }
 
     /// Calls `f` with each range of [`CellList::spans`], in the same order, without building the
-    /// list (the neighbour loop's form).
+    /// list. For small bodies (the DBC wall continuity, the mDBC ghost sums); the fluid loop walks
+    /// `spans` instead, because LLVM does not inline a closure as large as it into the seven call
+    /// sites here.
     #[inline(always)]
     pub fn for_each_span<F: FnMut(Span)>(&self, ix: usize, iz: usize, fluid: bool, mut f: F) {
         let start = if fluid {

@@ -59,9 +59,10 @@ pub struct SolverConfig {
 pub struct StageTimers {
     /// Cell-list rebuild and particle reordering.
     pub neighbours: Duration,
-    /// Equation of state, the neighbour loop and the SPS stresses.
+    /// Equation of state, the neighbour loop, and the pass after it (SPS stresses, apparent
+    /// viscosities, time-step limits).
     pub forces: Duration,
-    /// Predictor and corrector updates and time-step reductions.
+    /// Predictor and corrector updates.
     pub integrate: Duration,
     /// Stability checks after each step.
     pub checks: Duration,
@@ -580,8 +581,8 @@ impl Solver {
         }
     }
 
-    /// One force evaluation at the current state: fills `rates`, updates the SPS stresses, and
-    /// returns the time-step limits.
+    /// One force evaluation at the current state: fills `rates`, updates the SPS stresses and the
+    /// apparent viscosities, and returns the time-step limits.
     fn evaluate(&mut self) -> StepLimits {
         let t0 = Instant::now();
         self.pack();
@@ -602,52 +603,45 @@ impl Solver {
         );
         let nb = p.n_bound;
         interaction::compute_rates(&ctx, nb, p.len(), visc, diff, &mut self.rates);
-        if self.non_newtonian {
-            let rates = &self.rates;
-            let phases = &self.config.phases;
-            let p = &mut self.particles;
-            let phase = &p.phase;
-            p.nu[nb..]
-                .par_iter_mut()
-                .enumerate()
-                .with_min_len(1024)
-                .for_each(|(k, nu)| {
-                    let i = nb + k;
+        // One pass over the fluid: the SPS stresses and the apparent viscosities for the next
+        // evaluation, and the time-step limits (the new viscosities are the ones the next step
+        // integrates with).
+        let sps = match self.config.viscosity {
+            Viscosity::LaminarSps { cs, ci } => Some((cs, ci)),
+            _ => None,
+        };
+        let non_newtonian = self.non_newtonian;
+        let dp = self.config.dp;
+        let rates = &self.rates;
+        let phases = &self.config.phases;
+        let p = &mut self.particles;
+        let (rho, vel, phase) = (&p.rho, &p.vel, &p.phase);
+        let lim = p.sps_tau[nb..]
+            .par_iter_mut()
+            .zip(p.nu[nb..].par_iter_mut())
+            .enumerate()
+            .with_min_len(1024)
+            .map(|(k, (tau, nu))| {
+                let i = nb + k;
+                let r = &rates[i];
+                if let Some((cs, ci)) = sps {
+                    *tau = sps::sps_tau(r.grad_v, rho[i], dp, cs, ci);
+                }
+                if non_newtonian {
                     let ph = &phases[phase[i] as usize];
                     if !ph.rheology.is_newtonian() {
-                        let gd = rheology::shear_rate(rates[i].grad_v);
-                        *nu = ph.rheology.nu(gd, ph.eos.rho0);
+                        *nu = ph.rheology.nu(rheology::shear_rate(r.grad_v), ph.eos.rho0);
                     }
-                });
-        }
-        if let Viscosity::LaminarSps { cs, ci } = self.config.viscosity {
-            let dp = self.config.dp;
-            let rates = &self.rates;
-            let rho = &self.particles.rho;
-            self.particles.sps_tau[nb..]
-                .par_iter_mut()
-                .enumerate()
-                .with_min_len(1024)
-                .for_each(|(k, t)| {
-                    let i = nb + k;
-                    *t = sps::sps_tau(rates[i].grad_v, rho[i], dp, cs, ci);
-                });
-        }
-        self.timers.forces += t0.elapsed();
-        let t0 = Instant::now();
-        let lim = self.rates[nb..]
-            .par_iter()
-            .zip(self.particles.vel[nb..].par_iter())
-            .zip(self.particles.nu[nb..].par_iter())
-            .with_min_len(4096)
-            .map(|((r, v), nu)| StepLimits {
-                acc_max: r.acc.length_squared(),
-                vel_max: v.length_squared(),
-                visc_max: r.visc,
-                nu_max: *nu,
+                }
+                StepLimits {
+                    acc_max: r.acc.length_squared(),
+                    vel_max: vel[i].length_squared(),
+                    visc_max: r.visc,
+                    nu_max: *nu,
+                }
             })
             .reduce(StepLimits::default, StepLimits::max);
-        self.timers.integrate += t0.elapsed();
+        self.timers.forces += t0.elapsed();
         StepLimits {
             acc_max: lim.acc_max.sqrt(),
             vel_max: lim.vel_max.sqrt(),

@@ -74,7 +74,7 @@ mod tests {
         // rho_H_ab equals rho_b - rho_a of the hydrostatic profile measured from a's level.
         let (za, zb) = (0.8, 0.77);
         let rho_a = e.rho0; // a at the free surface
-        let rho_b = e.hydrostatic_density(za - zb, 9.81);
+        let rho_b = e.density(e.rho0 * 9.81 * (za - zb));
         let s = hydrostatic_difference(e.rho0, k, 1.0 / 7.0, za - zb);
         assert!((s - (rho_b - rho_a)).abs() < 1e-9);
     }

@@ -39,27 +39,14 @@ pub fn artificial_factor<T: Lane>(
     T::where_negative(vr, m_b * pi)
 }
 
-/// Laminar viscosity (Lo and Shao 2002): the factor s of one pair such that its acceleration is
-/// `s v_ab`, s = 4 m_b nu (r_ab . grad_a W_ab) / ((rho_a + rho_b)(r_ab^2 + eta^2)); `nu4` = 4 nu.
-#[inline(always)]
-pub fn laminar_factor<T: Lane>(
-    m_b: T,
-    nu4: T,
-    r_dot_gw: T,
-    inv_r2_eta2: T,
-    rho_a: T,
-    rho_b: T,
-) -> T {
-    m_b * nu4 * r_dot_gw * inv_r2_eta2 / (rho_a + rho_b)
-}
-
-/// Laminar viscosity between particles of different kinematic viscosities nu_a, nu_b (m^2/s):
-/// the factor s of one pair such that its acceleration is `s v_ab`,
+/// Laminar viscosity (Lo and Shao 2002), for particles of kinematic viscosities nu_a, nu_b
+/// (m^2/s): the factor s of one pair such that its acceleration is `s v_ab`,
 /// s = 4 m_b nu_a nu_b (r_ab . grad_a W_ab) / ((rho_a nu_a + rho_b nu_b)(r_ab^2 + eta^2)).
 /// This is the Morris et al. (1997) form sum_b m_b (2 mu_ab)/(rho_a rho_b) (r . gw)/(r^2 + eta^2) v_ab
 /// with the harmonic mean mu_ab = 2 mu_a mu_b/(mu_a + mu_b) of the dynamic viscosities
 /// mu = rho nu (Hu and Adams 2006), which keeps the shear stress continuous across an interface
-/// between fluids of very different viscosity; for nu_a = nu_b it is exactly [`laminar_factor`].
+/// between fluids of very different viscosity; for nu_a = nu_b = nu it is exactly Lo and Shao's
+/// 4 m_b nu (r_ab . grad_a W_ab) / ((rho_a + rho_b)(r_ab^2 + eta^2)).
 /// A pair with nu_a = nu_b = 0 gives 0.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -92,7 +79,8 @@ mod tests {
         let gw = r_ab * k.f(r_ab.length());
         let v_ab = Vector::new(-0.2, 0.05);
         let inv = 1.0 / (r_ab.length_squared() + 0.01 * h * h);
-        let lam = v_ab * laminar_factor(0.4, 4e-6, r_ab.dot(gw), inv, 1000.0, 1000.0);
+        let lam =
+            v_ab * pair_laminar_factor(0.4, 1e-6, 1e-6, r_ab.dot(gw), inv, 1000.0, 1000.0, 0.0);
         assert!(lam.dot(v_ab) < 0.0);
         let a2 = 2.0 * 0.01 * 30.0 * h;
         let art = -gw * artificial_factor(0.4, a2, v_ab.dot(r_ab), inv, 1000.0, 1000.0);
@@ -107,12 +95,12 @@ mod tests {
     fn pair_viscosity() {
         let (mb, ma, rdg, inv, ra, rb) = (0.4, 0.34, -2.0e3, 1e4, 1001.0, 999.0);
         let same = pair_laminar_factor(mb, 1e-6, 1e-6, rdg, inv, ra, rb, 0.0);
-        let lo_shao = laminar_factor(mb, 4e-6, rdg, inv, ra, rb);
+        let lo_shao = mb * 4e-6 * rdg * inv / (ra + rb);
         assert!((same - lo_shao).abs() < 1e-12 * lo_shao.abs());
         let ab = ma * pair_laminar_factor(mb, 1e-6, 3e-2, rdg, inv, ra, rb, 0.0);
         let ba = mb * pair_laminar_factor(ma, 3e-2, 1e-6, rdg, inv, rb, ra, 0.0);
         assert!((ab - ba).abs() < 1e-12 * ab.abs());
-        let water = laminar_factor(mb, 4e-6, rdg, inv, 1000.0, 1000.0);
+        let water = mb * 4e-6 * rdg * inv / 2000.0;
         let mixed = pair_laminar_factor(mb, 1e-6, 3e-2, rdg, inv, 1000.0, 1000.0, 0.0);
         assert!(mixed.abs() < 2.0 * water.abs() && mixed.abs() > water.abs());
         assert_eq!(
@@ -145,13 +133,15 @@ mod tests {
                     let gw = rab * k.f(r);
                     let vab = f(za) - f(rb.y);
                     acc += vab
-                        * laminar_factor(
+                        * pair_laminar_factor(
                             m,
-                            4.0 * nu,
+                            nu,
+                            nu,
                             rab.dot(gw),
                             1.0 / (r * r + 0.01 * h * h),
                             rho,
                             rho,
+                            0.0,
                         );
                 }
             }
