@@ -44,6 +44,16 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../cases/channel.toml"),
     ),
     (
+        "waves",
+        "Lab flume 0.5 m deep, piston waves H = 0.05 m, T = 1.5 s, damping zone at the far end",
+        include_str!("../../../cases/waves.toml"),
+    ),
+    (
+        "floating-box",
+        "A 0.3 x 0.2 m box of density 500 released 0.05 m above its draft in 0.5 m of water",
+        include_str!("../../../cases/floating-box.toml"),
+    ),
+    (
         "bench",
         "The benchmark dam break: column 1 x 2 m, tank 4 x 3 m, dp = 0.004 (125,000 fluid particles)",
         include_str!("../../../cases/bench.toml"),
@@ -76,6 +86,12 @@ pub struct Case {
     /// Fluid and wall shapes.
     #[serde(default)]
     pub geometry: Geometry,
+    /// Rigid bodies: floating, towed, or driven (a piston wave maker).
+    #[serde(default)]
+    pub bodies: Vec<Body>,
+    /// Damping zones that absorb waves.
+    #[serde(default)]
+    pub damping: Vec<Damping>,
     /// Probes written to gauges.csv.
     #[serde(default)]
     pub gauges: Vec<Gauge>,
@@ -318,6 +334,261 @@ pub enum WallShape {
         #[serde(default = "d_outside")]
         side: String,
     },
+}
+
+/// A rigid body made of boundary particles: a `box` (`min`, `max`) or a `polygon` (`points`),
+/// filled with particles on the dp lattice, or only `layers` rows deep; or a `polyline`
+/// (`points` along its centre line) of `thickness`, a thin plate or skirt, with rows of particles
+/// parallel to the centre line.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    /// Name, for bodies.csv.
+    pub name: String,
+    /// "box", "polygon" or "polyline".
+    pub shape: String,
+    /// Box: lower-left corner (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<[f64; 2]>,
+    /// Box: upper-right corner (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<[f64; 2]>,
+    /// Polygon: vertices in order; polyline: points along the centre line (m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<Vec<[f64; 2]>>,
+    /// Polyline: thickness (m), at least 2 dp.
+    #[serde(default)]
+    pub thickness: f64,
+    /// Rows of particles inside the face; 0 = the whole shape filled.
+    #[serde(default)]
+    pub layers: u32,
+    /// Density of the body's material (kg/m3): mass = density x area, unless `mass` is set.
+    #[serde(default)]
+    pub density: f64,
+    /// Mass per metre of depth (kg/m); 0 = density x area.
+    #[serde(default)]
+    pub mass: f64,
+    /// Moment of inertia about the centre of mass per metre (kg m2/m); 0 = that of the shape
+    /// with its mass spread uniformly.
+    #[serde(default)]
+    pub inertia: f64,
+    /// Centre of mass (m); default: the shape's centroid.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center: Option<[f64; 2]>,
+    /// Horizontal motion of the centre of mass.
+    #[serde(default = "d_free")]
+    pub x: DofSpec,
+    /// Vertical motion of the centre of mass.
+    #[serde(default = "d_free")]
+    pub z: DofSpec,
+    /// Rotation about the centre of mass.
+    #[serde(default = "d_free")]
+    pub rotation: DofSpec,
+}
+
+/// How one degree of freedom of a body moves. In a case file: `"free"`, `"locked"`, or a table
+/// naming a motion (displacement from the start, m or rad):
+/// `{ tow = SPEED, ramp = S }`, `{ sine = AMPLITUDE, period = S, phase = DEG, ramp = S }`,
+/// `{ waves = HEIGHT, period = S, depth = M, ramp_periods = N }` (a piston wave maker: the
+/// stroke from Biesel's transfer function), `{ table = [[t, value], ...] }`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(try_from = "toml::Value", into = "toml::Value")]
+pub enum DofSpec {
+    /// Moved by the fluid and gravity.
+    Free,
+    /// Held at its initial value.
+    Locked,
+    /// Constant speed (m/s or rad/s) after a smooth ramp of `ramp` seconds.
+    Tow {
+        /// Speed (m/s, rad/s for the rotation).
+        speed: f64,
+        /// Ramp (s).
+        ramp: f64,
+    },
+    /// Ramped sine: amplitude sin(2 pi t / period + phase) R(t).
+    Sine {
+        /// Amplitude (m or rad).
+        amplitude: f64,
+        /// Period (s).
+        period: f64,
+        /// Phase (degrees).
+        phase: f64,
+        /// Ramp (s).
+        ramp: f64,
+    },
+    /// First-order regular waves from a piston: height (m), period (s), still-water depth (m),
+    /// ramp over this many periods.
+    Waves {
+        /// Wave height H (m).
+        height: f64,
+        /// Period T (s).
+        period: f64,
+        /// Still-water depth d at the paddle (m).
+        depth: f64,
+        /// Ramp length in periods.
+        ramp_periods: f64,
+    },
+    /// Displacement (m or rad) interpolated linearly between (time s, value) points.
+    Table {
+        /// (time, value) points with increasing times.
+        points: Vec<[f64; 2]>,
+    },
+}
+
+fn d_free() -> DofSpec {
+    DofSpec::Free
+}
+
+impl TryFrom<toml::Value> for DofSpec {
+    type Error = String;
+    fn try_from(v: toml::Value) -> std::result::Result<Self, String> {
+        const FORMS: &str = "\"free\", \"locked\", or a motion: { tow = SPEED, ramp = S }, { sine = AMPLITUDE, period = S, phase = DEG, ramp = S }, { waves = HEIGHT, period = S, depth = M, ramp_periods = N }, { table = [[t, value], ...] }";
+        match v {
+            toml::Value::String(s) => match s.as_str() {
+                "free" => Ok(DofSpec::Free),
+                "locked" => Ok(DofSpec::Locked),
+                _ => Err(format!(
+                    "\"{s}\" is not a degree-of-freedom setting; expected {FORMS}"
+                )),
+            },
+            toml::Value::Table(t) => {
+                let kinds: Vec<&str> = ["tow", "sine", "waves", "table"]
+                    .into_iter()
+                    .filter(|k| t.contains_key(*k))
+                    .collect();
+                if kinds.len() != 1 {
+                    return Err(format!("a motion table names exactly one of tow, sine, waves, table (got {kinds:?}); expected {FORMS}"));
+                }
+                let kind = kinds[0];
+                let allowed: &[&str] = match kind {
+                    "tow" => &["tow", "ramp"],
+                    "sine" => &["sine", "period", "phase", "ramp"],
+                    "waves" => &["waves", "period", "depth", "ramp_periods"],
+                    _ => &["table"],
+                };
+                if let Some(k) = t.keys().find(|k| !allowed.contains(&k.as_str())) {
+                    return Err(format!(
+                        "unknown key `{k}` in a {kind} motion; allowed: {allowed:?}"
+                    ));
+                }
+                let num = |k: &str, default: Option<f64>| -> std::result::Result<f64, String> {
+                    match t.get(k) {
+                        Some(toml::Value::Float(x)) => Ok(*x),
+                        Some(toml::Value::Integer(x)) => Ok(*x as f64),
+                        Some(o) => Err(format!(
+                            "`{k}` of a {kind} motion must be a number, got {o}"
+                        )),
+                        None => default.ok_or_else(|| format!("a {kind} motion needs `{k}`")),
+                    }
+                };
+                Ok(match kind {
+                    "tow" => DofSpec::Tow {
+                        speed: num("tow", None)?,
+                        ramp: num("ramp", Some(0.0))?,
+                    },
+                    "sine" => DofSpec::Sine {
+                        amplitude: num("sine", None)?,
+                        period: num("period", None)?,
+                        phase: num("phase", Some(0.0))?,
+                        ramp: num("ramp", Some(0.0))?,
+                    },
+                    "waves" => DofSpec::Waves {
+                        height: num("waves", None)?,
+                        period: num("period", None)?,
+                        depth: num("depth", None)?,
+                        ramp_periods: num("ramp_periods", Some(3.0))?,
+                    },
+                    _ => {
+                        let arr = t["table"]
+                            .as_array()
+                            .ok_or("`table` must be a list of [t, value] pairs")?;
+                        let mut points = Vec::new();
+                        for (i, e) in arr.iter().enumerate() {
+                            let pair = e
+                                .as_array()
+                                .filter(|a| a.len() == 2)
+                                .ok_or_else(|| format!("table[{i}] must be a [t, value] pair"))?;
+                            let f = |x: &toml::Value| {
+                                x.as_float().or_else(|| x.as_integer().map(|i| i as f64))
+                            };
+                            match (f(&pair[0]), f(&pair[1])) {
+                                (Some(a), Some(b)) => points.push([a, b]),
+                                _ => return Err(format!("table[{i}] must hold two numbers")),
+                            }
+                        }
+                        DofSpec::Table { points }
+                    }
+                })
+            }
+            o => Err(format!("got {o}; expected {FORMS}")),
+        }
+    }
+}
+
+impl From<DofSpec> for toml::Value {
+    fn from(d: DofSpec) -> toml::Value {
+        let mut t = toml::Table::new();
+        let mut put = |k: &str, v: f64| {
+            t.insert(k.into(), toml::Value::Float(v));
+        };
+        match d {
+            DofSpec::Free => return toml::Value::String("free".into()),
+            DofSpec::Locked => return toml::Value::String("locked".into()),
+            DofSpec::Tow { speed, ramp } => {
+                put("tow", speed);
+                put("ramp", ramp);
+            }
+            DofSpec::Sine {
+                amplitude,
+                period,
+                phase,
+                ramp,
+            } => {
+                put("sine", amplitude);
+                put("period", period);
+                put("phase", phase);
+                put("ramp", ramp);
+            }
+            DofSpec::Waves {
+                height,
+                period,
+                depth,
+                ramp_periods,
+            } => {
+                put("waves", height);
+                put("period", period);
+                put("depth", depth);
+                put("ramp_periods", ramp_periods);
+            }
+            DofSpec::Table { points } => {
+                let a = points
+                    .iter()
+                    .map(|p| toml::Value::Array(vec![p[0].into(), p[1].into()]))
+                    .collect();
+                t.insert("table".into(), toml::Value::Array(a));
+            }
+        }
+        toml::Value::Table(t)
+    }
+}
+
+/// A damping zone: fluid velocities are reduced after each step by the factor
+/// max(0, 1 - dt strength s^2), s = (x - x0)/(x1 - x0) clipped to 0..1 (x1 < x0 for a zone at the
+/// left end).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Damping {
+    /// Where the damping starts (m).
+    pub x0: f64,
+    /// Where it reaches full strength (m).
+    pub x1: f64,
+    /// Strength (1/s).
+    #[serde(default = "d_damping")]
+    pub strength: f64,
+}
+
+fn d_damping() -> f64 {
+    10.0
 }
 
 /// A probe written to gauges.csv every output time.
@@ -901,6 +1172,173 @@ pub fn validate(c: &Case) -> Result<()> {
                 }
             }
         }
+    }
+    let mut body_names = std::collections::HashSet::new();
+    for (i, b) in c.bodies.iter().enumerate() {
+        let key = format!("bodies[{i}]");
+        if b.name.is_empty() || b.name.contains([',', '"', '\n', '.']) {
+            return Err(range_err(
+                &format!("{key}.name"),
+                format!("\"{}\"", b.name),
+                "a non-empty name without commas, dots or quotes",
+            ));
+        }
+        if !body_names.insert(b.name.clone()) {
+            return Err(range_err(
+                &format!("{key}.name"),
+                format!("\"{}\"", b.name),
+                "body names must be unique",
+            ));
+        }
+        one_of(
+            &format!("{key}.shape"),
+            &b.shape,
+            &["box", "polygon", "polyline"],
+        )?;
+        if b.shape == "box" {
+            match (b.min, b.max) {
+                (Some(a), Some(z)) => boxed(&key, a, z)?,
+                _ => bail!("key `{key}`: a box body needs `min` and `max` (m)"),
+            }
+            if b.points.is_some() {
+                bail!("key `{key}.points`: a box body takes `min` and `max`, not `points`");
+            }
+        } else {
+            let Some(pts) = &b.points else {
+                bail!("key `{key}`: a {} body needs `points` (m)", b.shape);
+            };
+            let need = if b.shape == "polygon" { 3 } else { 2 };
+            if pts.len() < need {
+                bail!(
+                    "key `{key}.points`: a {} needs at least {need} points, got {}",
+                    b.shape,
+                    pts.len()
+                );
+            }
+            if b.shape == "polyline" {
+                if !(b.thickness >= 2.0 * c.dp * (1.0 - 1e-9) && b.thickness < 1e3) {
+                    return Err(range_err(
+                        &format!("{key}.thickness"),
+                        b.thickness,
+                        &format!(
+                            "a polyline body needs a thickness of at least 2 dp = {} m (two rows of particles) (m)",
+                            2.0 * c.dp
+                        ),
+                    ));
+                }
+                if pts.windows(2).any(|w| w[0] == w[1]) {
+                    bail!("key `{key}.points`: two consecutive points are the same");
+                }
+            }
+            for (j, q) in pts.iter().enumerate() {
+                finite2(&format!("{key}.points[{j}]"), *q)?;
+            }
+            if b.min.is_some() || b.max.is_some() {
+                bail!("key `{key}`: a polygon body takes `points`, not `min`/`max`");
+            }
+        }
+        within(
+            &format!("{key}.layers"),
+            b.layers as f64,
+            0.0,
+            100.0,
+            "rows; 0 = filled",
+        )?;
+        within(&format!("{key}.density"), b.density, 0.0, 1e5, "kg/m3")?;
+        within(
+            &format!("{key}.mass"),
+            b.mass,
+            0.0,
+            1e9,
+            "kg/m; 0 = density x area",
+        )?;
+        within(
+            &format!("{key}.inertia"),
+            b.inertia,
+            0.0,
+            1e12,
+            "kg m2/m; 0 = from the shape",
+        )?;
+        if let Some(cm) = b.center {
+            finite2(&format!("{key}.center"), cm)?;
+        }
+        let dofs = [("x", &b.x), ("z", &b.z), ("rotation", &b.rotation)];
+        if dofs.iter().any(|(_, d)| **d == DofSpec::Free) && b.mass <= 0.0 && b.density <= 0.0 {
+            bail!(
+                "key `{key}.density`: a body with a free degree of freedom needs a mass: set density (kg/m3) or mass (kg/m)"
+            );
+        }
+        for (n, d) in dofs {
+            let k = format!("{key}.{n}");
+            match d {
+                DofSpec::Free | DofSpec::Locked => {}
+                DofSpec::Tow { speed, ramp } => {
+                    within(&format!("{k}.tow"), *speed, -100.0, 100.0, "m/s or rad/s")?;
+                    within(&format!("{k}.ramp"), *ramp, 0.0, 1e5, "s")?;
+                }
+                DofSpec::Sine {
+                    amplitude,
+                    period,
+                    phase,
+                    ramp,
+                } => {
+                    within(&format!("{k}.sine"), *amplitude, -1e3, 1e3, "m or rad")?;
+                    within(&format!("{k}.period"), *period, 1e-6, 1e6, "s")?;
+                    within(&format!("{k}.phase"), *phase, -360.0, 360.0, "degrees")?;
+                    within(&format!("{k}.ramp"), *ramp, 0.0, 1e5, "s")?;
+                }
+                DofSpec::Waves {
+                    height,
+                    period,
+                    depth,
+                    ramp_periods,
+                } => {
+                    if n != "x" {
+                        bail!("key `{k}`: a piston wave maker moves in x only (set `x = {{ waves = ... }}`)");
+                    }
+                    within(
+                        &format!("{k}.waves"),
+                        *height,
+                        1e-6,
+                        100.0,
+                        "m, the wave height",
+                    )?;
+                    within(&format!("{k}.period"), *period, 1e-3, 1e4, "s")?;
+                    within(&format!("{k}.depth"), *depth, 1e-3, 1e4, "m")?;
+                    within(
+                        &format!("{k}.ramp_periods"),
+                        *ramp_periods,
+                        0.0,
+                        1e3,
+                        "periods",
+                    )?;
+                }
+                DofSpec::Table { points } => {
+                    if points.is_empty() {
+                        bail!("key `{k}.table`: give at least one [t, value] point");
+                    }
+                    for (j, q) in points.iter().enumerate() {
+                        finite2(&format!("{k}.table[{j}]"), *q)?;
+                    }
+                    if points.windows(2).any(|w| w[1][0] <= w[0][0]) {
+                        bail!("key `{k}.table`: the times must increase strictly");
+                    }
+                }
+            }
+        }
+    }
+    for (i, d) in c.damping.iter().enumerate() {
+        let key = format!("damping[{i}]");
+        within(&format!("{key}.x0"), d.x0, -1e6, 1e6, "m")?;
+        within(&format!("{key}.x1"), d.x1, -1e6, 1e6, "m")?;
+        if d.x1 == d.x0 {
+            return Err(range_err(
+                &format!("{key}.x1"),
+                d.x1,
+                "must differ from x0 (x1 > x0 damps toward +x, x1 < x0 toward -x)",
+            ));
+        }
+        within(&format!("{key}.strength"), d.strength, 0.0, 1e4, "1/s")?;
     }
     within(
         "geometry.relax",

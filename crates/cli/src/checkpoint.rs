@@ -4,7 +4,9 @@
 //! Layout (little-endian): magic `BOOMSPH\0`, format version u32, metadata length u64 and JSON
 //! text, then time f64, step u64, dt_next f64, n u64, n_bound u64, and per particle in the
 //! current order: pos (2 f64), vel (2 f64), rho f64, mass f64, phase u8, kind u8, id u32,
-//! sps_tau (3 f64), nu f64; then per boundary particle: ghost offset (2 f64), object u16.
+//! sps_tau (3 f64), nu f64; then per boundary particle: ghost offset (2 f64), object u16; then
+//! the number of rigid bodies u64 and per body: centre (2 f64), angle f64, velocity (2 f64),
+//! angular velocity f64.
 
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
@@ -14,7 +16,7 @@ use sph::solver::SolverState;
 use std::path::Path;
 
 const MAGIC: &[u8; 8] = b"BOOMSPH\0";
-const VERSION: u32 = 3;
+const VERSION: u32 = 4;
 
 /// The run's bookkeeping saved with the state.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq, Default)]
@@ -77,6 +79,12 @@ pub fn to_bytes(state: &SolverState, meta: &RunMeta) -> Vec<u8> {
         put_f64(&mut b, p.ghost[i].x);
         put_f64(&mut b, p.ghost[i].y);
         b.extend_from_slice(&p.object[i].to_le_bytes());
+    }
+    b.extend_from_slice(&(state.bodies.len() as u64).to_le_bytes());
+    for s in &state.bodies {
+        for x in [s.center.x, s.center.y, s.angle, s.vel.x, s.vel.y, s.omega] {
+            put_f64(&mut b, x);
+        }
     }
     b
 }
@@ -142,6 +150,7 @@ pub fn from_bytes(b: &[u8]) -> Result<(SolverState, RunMeta)> {
         p.kind.push(match pk[1] {
             0 => Kind::Fluid,
             1 => Kind::Wall,
+            2 => Kind::Body,
             k => bail!("unknown particle kind {k} in the checkpoint"),
         });
         p.id.push(u32::from_le_bytes(r.take(4)?.try_into().expect("4 bytes")));
@@ -157,12 +166,26 @@ pub fn from_bytes(b: &[u8]) -> Result<(SolverState, RunMeta)> {
         p.object
             .push(u16::from_le_bytes(r.take(2)?.try_into().expect("2 bytes")));
     }
+    let nbodies = r.u64()? as usize;
+    if nbodies > b.len() / 48 {
+        bail!("the checkpoint's body count is inconsistent");
+    }
+    let mut bodies = Vec::with_capacity(nbodies);
+    for _ in 0..nbodies {
+        bodies.push(sph::bodies::BodyState {
+            center: Vector::new(r.f64()?, r.f64()?),
+            angle: r.f64()?,
+            vel: Vector::new(r.f64()?, r.f64()?),
+            omega: r.f64()?,
+        });
+    }
     Ok((
         SolverState {
             time,
             step,
             dt_next,
             particles: p,
+            bodies,
         },
         meta,
     ))
@@ -191,14 +214,14 @@ mod tests {
             phase: 1,
             kind: k,
             ghost: Vector::new(0.0, 0.01 / 3.0),
-            object: if k == Kind::Wall {
+            object: if k != Kind::Fluid {
                 2
             } else {
                 sph::particles::NO_OBJECT
             },
         };
         let mut p = Particles::new(
-            &[q(0.1, Kind::Wall)],
+            &[q(0.1, Kind::Wall), q(0.15, Kind::Body)],
             &[q(0.2, Kind::Fluid), q(0.3, Kind::Fluid)],
         );
         p.sps_tau[2].xz = 1e-9;
@@ -207,6 +230,12 @@ mod tests {
             step: 77,
             dt_next: 1e-5,
             particles: p,
+            bodies: vec![sph::bodies::BodyState {
+                center: Vector::new(0.3, 0.1 / 7.0),
+                angle: 1e-3 / 3.0,
+                vel: Vector::new(0.3, -1.0 / 9.0),
+                omega: 0.01,
+            }],
         };
         let m = RunMeta {
             next_frame: 3,

@@ -9,3 +9,4 @@ pub mod plot;
 pub mod run;
 pub mod setup;
 pub mod validate;
+pub mod validate_bodies;

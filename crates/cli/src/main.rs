@@ -113,6 +113,28 @@ fn load(spec: &str, sets: &[String]) -> Result<case::Case> {
     case::load(&src, sets)
 }
 
+/// Runs one variant of a validation: case `base` with the variant's overrides, then the user's.
+fn run_variant(
+    base: &str,
+    variant: &[String],
+    sets: &[String],
+    dir: &std::path::Path,
+    quiet: bool,
+    threads: Option<usize>,
+) -> Result<()> {
+    let mut all = variant.to_vec();
+    all.extend(sets.iter().cloned());
+    let c = load(base, &all)?;
+    let opts = RunOptions {
+        out: dir.to_path_buf(),
+        quiet,
+        resume: false,
+        interrupt: Some(interrupt_flag()),
+    };
+    pool(threads)?.install(|| run(&c, &opts))?;
+    Ok(())
+}
+
 fn interrupt_flag() -> Arc<AtomicBool> {
     let flag = Arc::new(AtomicBool::new(false));
     let f = flag.clone();
@@ -204,9 +226,10 @@ fn real_main(cli: Cli) -> Result<()> {
             let est_s = p.n_fluid() as f64 * steps / (0.5e6 * threads as f64);
             println!("case `{}`: {}", c.name, c.description);
             println!(
-                "particles: {} fluid, {} wall, {} in all (estimate before building: {:.0})",
+                "particles: {} fluid, {} boundary ({} of them in bodies), {} in all (estimate before building: {:.0})",
                 p.n_fluid(),
                 p.n_bound,
+                cfg.bodies.iter().map(|b| b.local.len()).sum::<usize>(),
                 p.len(),
                 est
             );
@@ -244,6 +267,48 @@ fn real_main(cli: Cli) -> Result<()> {
             }
             if cfg.periodic_x {
                 println!("periodic in x with period {} m", g4(cfg.domain.size().x));
+            }
+            for b in &cfg.bodies {
+                let dof = |d: &sph::bodies::Dof| match d {
+                    sph::bodies::Dof::Free => "free",
+                    sph::bodies::Dof::Locked => "locked",
+                    sph::bodies::Dof::Prescribed(_) => "prescribed",
+                };
+                println!(
+                    "body `{}`: {} particles, mass {} kg/m, inertia {} kg m2/m, centre of mass ({}, {}) m; x {}, z {}, rotation {}",
+                    b.name,
+                    b.local.len(),
+                    g4(b.mass),
+                    g4(b.inertia),
+                    g4(b.center0.x),
+                    g4(b.center0.y),
+                    dof(&b.dofs[0]),
+                    dof(&b.dofs[1]),
+                    dof(&b.dofs[2])
+                );
+            }
+            for (name, w) in &s.waves {
+                println!(
+                    "waves from `{name}`: H = {} m, T = {} s, d = {} m: k = {} 1/m, L = {} m, kd = {}, stroke S = {} m (Biesel H/S = {}), group velocity {} m/s, Miche limit {} m",
+                    g4(w.height),
+                    g4(w.period),
+                    g4(w.depth),
+                    g4(w.k),
+                    g4(w.wavelength()),
+                    g4(w.k * w.depth),
+                    g4(w.stroke),
+                    g4(w.height / w.stroke),
+                    g4(w.group_velocity()),
+                    g4(w.miche_limit())
+                );
+            }
+            for d in &cfg.damping {
+                println!(
+                    "damping zone from x = {} m to {} m, strength {} 1/s",
+                    g4(d.x0),
+                    g4(d.x1),
+                    g4(d.strength)
+                );
             }
             println!(
                 "time step about {dt:.3e} s (CFL {} x h/c0, at most the viscous 0.125 h^2/nu = {dt_nu:.3e} s at rest); about {steps:.0} steps to {} s",
@@ -293,11 +358,116 @@ fn real_main(cli: Cli) -> Result<()> {
         } => {
             let base = match which.as_str() {
                 "dam-break" | "still-water" | "poiseuille" | "corner" | "channel" | "oil-layer"
-                | "lock-exchange" => which.clone(),
+                | "lock-exchange" | "floating-box" | "waves" => which.clone(),
                 w => anyhow::bail!(
-                    "validate {w}: allowed dam-break, still-water, poiseuille, corner, channel, oil-layer, lock-exchange"
+                    "validate {w}: allowed dam-break, still-water, poiseuille, corner, channel, oil-layer, lock-exchange, floating-box, waves"
                 ),
             };
+            if which == "waves" {
+                let out = out.unwrap_or_else(|| PathBuf::from("runs/validate-waves"));
+                let mut pass = true;
+                for &period in boomsph::validate_bodies::WAVE_PERIODS {
+                    let vsets = boomsph::validate_bodies::wave_variant_sets(0.04, period);
+                    let dir = out.join(format!("T{period}"));
+                    run_variant(&base, &vsets, &sets, &dir, quiet, threads)?;
+                    let w = boomsph::validate_bodies::waves(&dir)?;
+                    let h_err = (w.incident_height / w.target.height - 1.0).abs();
+                    let l_err = (w.wavelength / w.target.wavelength() - 1.0).abs();
+                    let local = w
+                        .local
+                        .iter()
+                        .map(|(x, h)| format!("{:.4} m at {:.2} L", h, x / w.target.wavelength()))
+                        .collect::<Vec<_>>()
+                        .join(", ");
+                    let ok = h_err <= 0.05 && l_err <= 0.03 && w.reflection < 0.10;
+                    println!(
+                        "T = {period} s: incident height {:.4} m, target {} m, off by {:.1}% (tolerance 5%); wavelength {:.3} m, dispersion {:.3} m, off by {:.1}% (tolerance 3%); reflection {:.3} (under 0.10); window {:.1}..{:.1} s{}",
+                        w.incident_height,
+                        w.target.height,
+                        100.0 * h_err,
+                        w.wavelength,
+                        w.target.wavelength(),
+                        100.0 * l_err,
+                        w.reflection,
+                        w.window.0,
+                        w.window.1,
+                        if ok { "" } else { "  FAIL" }
+                    );
+                    println!("  local heights: {local}");
+                    println!("  figure {}", dir.join("waves.png").display());
+                    pass &= ok;
+                }
+                println!("waves: {}", if pass { "pass" } else { "FAIL" });
+                if !pass {
+                    std::process::exit(2);
+                }
+                return Ok(());
+            }
+            if which == "floating-box" {
+                let out = out.unwrap_or_else(|| PathBuf::from("runs/validate-floating-box"));
+                let mut pass = true;
+                for (name, vsets) in boomsph::validate_bodies::FLOATING_VARIANTS {
+                    let vsets: Vec<String> = vsets.iter().map(|s| s.to_string()).collect();
+                    let dir = out.join(name);
+                    run_variant(&base, &vsets, &sets, &dir, quiet, threads)?;
+                    let (ok, line) = match *name {
+                        "release" => {
+                            let h = boomsph::validate_bodies::floating_box(&dir)?;
+                            let rel = (h.draft - h.draft_expected).abs() / h.draft_expected;
+                            (
+                                rel <= 0.02,
+                                format!(
+                                    "released box: final draft {:.4} m, Archimedes {:.4} m, off by {:.2}% (tolerance 2%); heave period {:.3} s, damping ratio {:.3}; largest roll {:.2e} rad; figure {}",
+                                    h.draft,
+                                    h.draft_expected,
+                                    100.0 * rel,
+                                    h.period,
+                                    h.damping_ratio,
+                                    h.max_angle,
+                                    dir.join("heave.png").display()
+                                ),
+                            )
+                        }
+                        "fixed" => {
+                            let d = boomsph::validate_bodies::fixed_body(&dir)?;
+                            let rel = (d.fz - d.displaced_weight).abs() / d.displaced_weight;
+                            (
+                                rel <= 0.02,
+                                format!(
+                                    "fixed box: vertical fluid force {:.2} N/m, displaced water's weight {:.2} N/m, off by {:.2}% (tolerance 2%)",
+                                    d.fz,
+                                    d.displaced_weight,
+                                    100.0 * rel
+                                ),
+                            )
+                        }
+                        _ => {
+                            let k = boomsph::validate_bodies::towed(&dir)?;
+                            let rel = k.heave / k.draft_expected;
+                            (
+                                k.speed_error <= 1e-12 && rel <= 0.02,
+                                format!(
+                                    "towed box at {} m/s: speed after the ramp off by at most {:.1e} m/s; heave within {:.2}% of the draft {:.4} m (tolerance 2%), mean sinkage {:.2} mm over the last second; tow force {:.3} N/m; figure {}",
+                                    k.speed,
+                                    k.speed_error,
+                                    100.0 * rel,
+                                    k.draft_expected,
+                                    1e3 * k.sinkage,
+                                    k.tow_force,
+                                    dir.join("towed.png").display()
+                                ),
+                            )
+                        }
+                    };
+                    println!("{line}{}", if ok { "" } else { "  FAIL" });
+                    pass &= ok;
+                }
+                println!("floating box: {}", if pass { "pass" } else { "FAIL" });
+                if !pass {
+                    std::process::exit(2);
+                }
+                return Ok(());
+            }
             if which == "channel" {
                 let out = out.unwrap_or_else(|| PathBuf::from("runs/validate-channel"));
                 let mut pass = true;

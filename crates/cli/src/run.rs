@@ -121,16 +121,60 @@ pub fn force_header(case: &Case) -> String {
     h
 }
 
-/// One row of forces.csv: the fluid's force on every wall and its moment about the origin.
-pub fn force_row(case: &Case, s: &mut Solver) -> Result<String> {
+/// Column names of bodies.csv: per body its state, the fluid's load and what its constraints
+/// supply (the tow-line force of a towed body, the paddle's push).
+pub fn body_header(case: &Case) -> String {
+    let mut h = String::from("time_s");
+    for b in &case.bodies {
+        let n = &b.name;
+        let _ = write!(
+            h,
+            ",{n}.x_m,{n}.z_m,{n}.angle_rad,{n}.vx_m_s,{n}.vz_m_s,{n}.omega_rad_s,\
+             {n}.fx_N_per_m,{n}.fz_N_per_m,{n}.moment_Nm_per_m,\
+             {n}.constraint_fx_N_per_m,{n}.constraint_fz_N_per_m,{n}.constraint_moment_Nm_per_m"
+        );
+    }
+    h
+}
+
+/// One row of forces.csv (the fluid's force on every wall and its moment about the origin) and
+/// one of bodies.csv (each body's state, the fluid's force and moment about its centre of mass,
+/// and the constraint load that keeps its locked and prescribed DOFs on their paths).
+pub fn force_rows(case: &Case, s: &mut Solver) -> Result<(String, String)> {
     let mut row = format!("{:.9e}", s.time());
+    let mut brow = row.clone();
+    let nw = case.geometry.wall.len();
     let forces = s
-        .object_forces(case.geometry.wall.len())
+        .object_forces(nw + case.bodies.len())
         .map_err(|e| anyhow!("{e}"))?;
-    for (f, m) in forces {
+    for (f, m) in &forces[..nw] {
         let _ = write!(row, ",{:.9e},{:.9e},{:.9e}", f.x, f.y, m);
     }
-    Ok(row)
+    let g = s.config().gravity;
+    for ((def, st), (f, m)) in s.config().bodies.iter().zip(s.bodies()).zip(&forces[nw..]) {
+        let load = sph::bodies::Load {
+            force: *f,
+            moment: m - st.center.perp_dot(*f),
+        };
+        let c = def.constraint_load(load, g, s.time());
+        for x in [
+            st.center.x,
+            st.center.y,
+            st.angle,
+            st.vel.x,
+            st.vel.y,
+            st.omega,
+            load.force.x,
+            load.force.y,
+            load.moment,
+            c.force.x,
+            c.force.y,
+            c.moment,
+        ] {
+            let _ = write!(brow, ",{x:.9e}");
+        }
+    }
+    Ok((row, brow))
 }
 
 /// Keeps the header and the first `rows` data rows of a CSV file (for --resume).
@@ -157,7 +201,13 @@ fn append_line(path: &Path, line: &str) -> Result<()> {
 }
 
 fn clear_previous(out: &Path) -> Result<()> {
-    for f in ["summary.json", "gauges.csv", "forces.csv", "parts.pvd"] {
+    for f in [
+        "summary.json",
+        "gauges.csv",
+        "forces.csv",
+        "bodies.csv",
+        "parts.pvd",
+    ] {
         let p = out.join(f);
         if p.exists() {
             std::fs::remove_file(&p).with_context(|| format!("cannot remove {}", p.display()))?;
@@ -215,6 +265,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
         phase_names,
         depth,
         warnings,
+        ..
     } = build(case)?;
     for w in &warnings {
         eprintln!("warning: {w}");
@@ -250,6 +301,9 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
             &force_header(case),
             meta.force_rows,
         )?;
+        if !case.bodies.is_empty() {
+            truncate_csv(&out.join("bodies.csv"), &body_header(case), meta.force_rows)?;
+        }
         (s, meta)
     } else {
         clear_previous(out)?;
@@ -264,6 +318,12 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
             &out.join("forces.csv"),
             format!("{}\n", force_header(case)).as_bytes(),
         )?;
+        if !case.bodies.is_empty() {
+            write_atomic(
+                &out.join("bodies.csv"),
+                format!("{}\n", body_header(case)).as_bytes(),
+            )?;
+        }
         (s, RunMeta::default())
     };
     std::fs::create_dir_all(out.join("parts"))?;
@@ -306,7 +366,11 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
     // gauges.csv and forces.csv rows: at every output, or every time.gauges seconds.
     let gauge_dt = case.time.gauges;
     let write_gauges = |solver: &mut Solver, meta: &mut RunMeta| -> Result<()> {
-        append_line(&out.join("forces.csv"), &force_row(case, solver)?)?;
+        let (frow, brow) = force_rows(case, solver)?;
+        append_line(&out.join("forces.csv"), &frow)?;
+        if !case.bodies.is_empty() {
+            append_line(&out.join("bodies.csv"), &brow)?;
+        }
         meta.force_rows += 1;
         solver.prepare_output().map_err(|e| anyhow!("{e}"))?;
         append_line(&out.join("gauges.csv"), &gauge_row(case, solver))?;
@@ -416,6 +480,23 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
         .map(|i| p.vel[i].length())
         .fold(0.0, f64::max);
     let t = solver.timers();
+    let n_body: usize = solver.config().bodies.iter().map(|b| b.local.len()).sum();
+    let mut bodies = serde_json::Map::new();
+    for (d, st) in solver.config().bodies.iter().zip(solver.bodies()) {
+        bodies.insert(
+            d.name.clone(),
+            json!({
+                "particles": d.local.len(),
+                "mass_kg_per_m": d.mass,
+                "inertia_kg_m2_per_m": d.inertia,
+                "initial_center_m": [d.center0.x, d.center0.y],
+                "center_m": [st.center.x, st.center.y],
+                "angle_rad": st.angle,
+                "velocity_m_s": [st.vel.x, st.vel.y],
+                "omega_rad_s": st.omega,
+            }),
+        );
+    }
     let summary = json!({
         "program": "boomsph",
         "version": env!("CARGO_PKG_VERSION"),
@@ -425,8 +506,10 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
         "particles": {
             "total": p.len(),
             "fluid": p.n_fluid(),
-            "wall": p.n_bound,
+            "wall": p.n_bound - n_body,
+            "body": n_body,
         },
+        "bodies": bodies,
         "phases": phase_mass,
         "dp_m": case.dp,
         "h_m": solver.config().h,

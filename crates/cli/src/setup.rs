@@ -1,7 +1,8 @@
 //! Builds particles and the solver configuration from a validated case.
 
-use crate::case::{Case, FluidShape, WallShape};
+use crate::case::{Body, Case, DofSpec, FluidShape, WallShape};
 use anyhow::{bail, Result};
+use sph::bodies::{polygon_properties, BodyDef, DampingZone, Dof, Motion};
 use sph::boundary::normals::{ghost_offsets, PointHash, Primitive, Surface};
 use sph::boundary::Slip;
 use sph::boundary::WallModel;
@@ -12,6 +13,7 @@ use sph::math::{Aabb, Real, Vector};
 use sph::particles::{Kind, ParticleInit, Particles, NO_OBJECT};
 use sph::rheology::{Hbp, Rheology};
 use sph::solver::SolverConfig;
+use sph::waves::PistonWaves;
 
 /// A case turned into particles and solver settings.
 pub struct Setup {
@@ -25,6 +27,138 @@ pub struct Setup {
     pub depth: Real,
     /// Things a user should know (shown by `check` and at the start of `run`).
     pub warnings: Vec<String>,
+    /// The waves each wave-making body makes: (body name, waves).
+    pub waves: Vec<(String, PistonWaves)>,
+}
+
+/// The outline of a body (m), counter-clockwise for a box.
+pub fn body_outline(b: &Body) -> Vec<Vector> {
+    match b.shape.as_str() {
+        "box" => {
+            let (lo, hi) = (v(b.min.unwrap_or_default()), v(b.max.unwrap_or_default()));
+            vec![lo, Vector::new(hi.x, lo.y), hi, Vector::new(lo.x, hi.y)]
+        }
+        "polyline" => {
+            let c: Vec<Vector> = b.points.iter().flatten().map(|p| v(*p)).collect();
+            let mut out = offset_line(&c, 0.5 * b.thickness);
+            out.extend(offset_line(&c, -0.5 * b.thickness).into_iter().rev());
+            out
+        }
+        _ => b.points.iter().flatten().map(|p| v(*p)).collect(),
+    }
+}
+
+/// The polyline `c` offset by `d` (m) to its left (seen walking from the first point to the
+/// last), with mitred joins.
+fn offset_line(c: &[Vector], d: Real) -> Vec<Vector> {
+    let normal = |a: Vector, b: Vector| (b - a).normalize_or_zero().perp();
+    (0..c.len())
+        .map(|i| {
+            let n = if i == 0 {
+                normal(c[0], c[1])
+            } else if i + 1 == c.len() {
+                normal(c[i - 1], c[i])
+            } else {
+                let (n0, n1) = (normal(c[i - 1], c[i]), normal(c[i], c[i + 1]));
+                let m = (n0 + n1).normalize_or_zero();
+                // The mitre: length 1 / cos(half the turn) along the bisector.
+                m / m.dot(n0).max(0.2)
+            };
+            c[i] + n * d
+        })
+        .collect()
+}
+
+fn outline_arr(pts: &[Vector]) -> Vec<[f64; 2]> {
+    pts.iter().map(|p| [p.x, p.y]).collect()
+}
+
+/// The particles of a body: the points lo + (i + 1/2) dp of a lattice aligned with the lower-left
+/// corner lo of its bounding box (so that a box's rows lie dp/2 inside its faces) that fall
+/// inside its outline, all of them or those within `layers` dp of the face.
+fn body_points(b: &Body, dp: Real) -> Vec<Vector> {
+    if b.shape == "polyline" {
+        // Rows parallel to the centre line, dp apart across the thickness, each spaced about dp
+        // along its (mitred) offset line.
+        let c: Vec<Vector> = b.points.iter().flatten().map(|p| v(*p)).collect();
+        let rows = ((b.thickness / dp).round() as i64).max(2);
+        let mut out = Vec::new();
+        for k in 0..rows {
+            let o = -0.5 * b.thickness + (k as Real + 0.5) * b.thickness / rows as Real;
+            let line = offset_line(&c, o);
+            for w in line.windows(2) {
+                let len = (w[1] - w[0]).length();
+                let m = ((len / dp).round() as i64).max(1);
+                for j in 0..m {
+                    out.push(w[0] + (w[1] - w[0]) * ((j as Real + 0.5) / m as Real));
+                }
+            }
+        }
+        return out;
+    }
+    let pts = body_outline(b);
+    let poly = outline_arr(&pts);
+    let face = Surface::polyline(&pts, true);
+    let (lo, hi) = bounds(&poly);
+    let mut out = Vec::new();
+    let n = ((hi - lo) / dp + Vector::splat(1e-9)).ceil();
+    for i in 0..n.x as i64 {
+        for j in 0..n.y as i64 {
+            let p = lo + Vector::new((i as Real + 0.5) * dp, (j as Real + 0.5) * dp);
+            if !inside_polygon(p, &poly) {
+                continue;
+            }
+            if b.layers > 0 {
+                let d = face.nearest(p).map_or(0.0, |x| x.1);
+                if d > b.layers as Real * dp {
+                    continue;
+                }
+            }
+            out.push(p);
+        }
+    }
+    out
+}
+
+/// The solver's motion for one degree of freedom; a wave maker's waves are pushed to `waves`.
+fn dof_of(spec: &DofSpec, g: Real, name: &str, waves: &mut Vec<(String, PistonWaves)>) -> Dof {
+    match spec {
+        DofSpec::Free => Dof::Free,
+        DofSpec::Locked => Dof::Locked,
+        DofSpec::Tow { speed, ramp } => Dof::Prescribed(Motion::Tow {
+            speed: *speed,
+            ramp: *ramp,
+        }),
+        DofSpec::Sine {
+            amplitude,
+            period,
+            phase,
+            ramp,
+        } => Dof::Prescribed(Motion::Sine {
+            amplitude: *amplitude,
+            omega: std::f64::consts::TAU / period,
+            phase: phase.to_radians(),
+            ramp: *ramp,
+        }),
+        DofSpec::Waves {
+            height,
+            period,
+            depth,
+            ramp_periods,
+        } => {
+            let w = PistonWaves::new(*height, *period, *depth, g);
+            waves.push((name.to_string(), w));
+            Dof::Prescribed(Motion::Sine {
+                amplitude: w.paddle_amplitude(),
+                omega: w.omega(),
+                phase: 0.0,
+                ramp: ramp_periods * period,
+            })
+        }
+        DofSpec::Table { points } => {
+            Dof::Prescribed(Motion::Table(points.iter().map(|p| (p[0], p[1])).collect()))
+        }
+    }
 }
 
 /// A length (m) for messages: four decimals, or scientific notation below 0.01 m.
@@ -83,6 +217,18 @@ pub fn estimate_particles(c: &Case) -> f64 {
                 let r = radius + *layers as f64 * dp;
                 ((end - start).abs().to_radians() * r / dp + 2.0) * (*layers as f64 + 1.0)
             }
+        };
+    }
+    for b in &c.bodies {
+        let pts = body_outline(b);
+        let (area, _, _) = polygon_properties(&pts);
+        n += if b.layers > 0 {
+            let perim: f64 = (0..pts.len())
+                .map(|i| (pts[(i + 1) % pts.len()] - pts[i]).length())
+                .sum();
+            (perim / dp * b.layers as f64).min(area / (dp * dp))
+        } else {
+            area / (dp * dp)
         };
     }
     n
@@ -430,6 +576,38 @@ pub fn build(c: &Case) -> Result<Setup> {
             wall_pts.push((p, wi));
         }
     }
+    // Bodies: their particles, and the fluid they displace (inside the outline or closer than
+    // dp/2 to it) left out.
+    let outlines: Vec<Vec<Vector>> = c.bodies.iter().map(body_outline).collect();
+    let body_faces: Vec<Surface> = outlines
+        .iter()
+        .map(|o| Surface::polyline(o, true))
+        .collect();
+    let polys: Vec<Vec<[f64; 2]>> = outlines.iter().map(|o| outline_arr(o)).collect();
+    let before = fluid_unique.len();
+    fluid_unique.retain(|(p, _)| {
+        polys.iter().zip(&body_faces).all(|(o, f)| {
+            !inside_polygon(*p, o)
+                && f.nearest(*p)
+                    .is_none_or(|(_, d)| d >= 0.5 * dp * (1.0 - 1e-6))
+        })
+    });
+    let displaced = before - fluid_unique.len();
+    if displaced > 0 {
+        warnings.push(format!(
+            "{displaced} fluid lattice points inside bodies (or closer than dp/2 to their faces) were left out"
+        ));
+    }
+    let body_pts: Vec<Vec<Vector>> = c.bodies.iter().map(|b| body_points(b, dp)).collect();
+    for (b, pts) in c.bodies.iter().zip(&body_pts) {
+        if pts.is_empty() {
+            bail!(
+                "key `bodies.{}`: the body holds no lattice point at dp = {dp} m (smaller than dp?)",
+                b.name
+            );
+        }
+    }
+
     // Lattice points closer than dp/2 to a wall face (a sloping or curved wall crosses the
     // lattice) would sit on the wall's particles: they are left out.
     let surfaces: Vec<Surface> = c.geometry.wall.iter().map(wall_surface).collect();
@@ -593,38 +771,107 @@ pub fn build(c: &Case) -> Result<Setup> {
         })
         .collect();
     let weos = phases[wall_phase as usize].eos;
+    // Hydrostatic density of a boundary particle at p under the fluid shapes above it, else rho0.
+    let boundary_rho = |p: Vector| {
+        let load = shapes
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| p.x >= s.xmin - 2.0 * h && p.x <= s.xmax + 2.0 * h && s.surface > p.y)
+            .map(|(si, s)| {
+                let x = p.x.clamp(s.xmin, s.xmax);
+                phases[s.phase as usize].eos.rho0 * g_down * (s.surface - p.y) + overburden(si, x)
+            })
+            .fold(0.0, f64::max);
+        weos.density(load)
+    };
+    let boundary = |p: Vector, ghost: Vector, kind: Kind, object: usize| ParticleInit {
+        pos: p,
+        vel: Vector::ZERO,
+        rho: boundary_rho(p),
+        mass: weos.rho0 * dp * dp,
+        phase: wall_phase,
+        kind,
+        ghost,
+        object: object as u16,
+    };
     let wall_pos: Vec<Vector> = wall_pts.iter().map(|x| x.0).collect();
-    let ghosts = ghost_offsets(&wall_pos, &surfaces, dp);
-    let bound: Vec<ParticleInit> = wall_pts
+    // Wall ghosts see the bodies' particles and faces too: a floor particle under a paddle
+    // standing on the floor mirrors into the paddle, so it takes the paddle's face instead and
+    // its ghost lands in the fluid beside it, as a tank's corner particle's does.
+    let ghosts = {
+        let mut all = wall_pos.clone();
+        body_pts.iter().for_each(|b| all.extend_from_slice(b));
+        let mut faces = surfaces.clone();
+        faces.extend(body_faces.iter().cloned());
+        let mut g = ghost_offsets(&all, &faces, dp);
+        g.truncate(wall_pos.len());
+        g
+    };
+    let mut bound: Vec<ParticleInit> = wall_pts
         .iter()
         .zip(&ghosts)
-        .map(|((p, wi), ghost)| {
-            // Hydrostatic density under the fluid shapes above this wall particle, else rho0.
-            let load = shapes
-                .iter()
-                .enumerate()
-                .filter(|(_, s)| {
-                    p.x >= s.xmin - 2.0 * h && p.x <= s.xmax + 2.0 * h && s.surface > p.y
-                })
-                .map(|(si, s)| {
-                    let x = p.x.clamp(s.xmin, s.xmax);
-                    phases[s.phase as usize].eos.rho0 * g_down * (s.surface - p.y)
-                        + overburden(si, x)
-                })
-                .fold(0.0, f64::max);
-            let rho = weos.density(load);
-            ParticleInit {
-                pos: *p,
-                vel: Vector::ZERO,
-                rho,
-                mass: weos.rho0 * dp * dp,
-                phase: wall_phase,
-                kind: Kind::Wall,
-                ghost: *ghost,
-                object: *wi as u16,
-            }
-        })
+        .map(|((p, wi), ghost)| boundary(*p, *ghost, Kind::Wall, *wi))
         .collect();
+    // Bodies after the walls, each with consecutive particle ids. Ghosts mirror across the
+    // body's own face; one that would land among the walls' particles or the body's (a
+    // paddle's bottom row, mirrored across its bottom face into the floor) takes the next
+    // nearest face, as for walls.
+    let mut bodies = Vec::new();
+    let mut waves = Vec::new();
+    for (bi, b) in c.bodies.iter().enumerate() {
+        let pts = &body_pts[bi];
+        let mut all = wall_pos.clone();
+        all.extend_from_slice(pts);
+        let ghosts = ghost_offsets(&all, std::slice::from_ref(&body_faces[bi]), dp)
+            [wall_pos.len()..]
+            .to_vec();
+        let (area, centroid, j) = polygon_properties(&outlines[bi]);
+        let mass = if b.mass > 0.0 {
+            b.mass
+        } else {
+            b.density * area
+        };
+        let inertia = if b.inertia > 0.0 {
+            b.inertia
+        } else {
+            mass * j / area
+        };
+        let center = b.center.map(v).unwrap_or(centroid);
+        let object = c.geometry.wall.len() + bi;
+        let dofs = [&b.x, &b.z, &b.rotation].map(|d| dof_of(d, gmag, &b.name, &mut waves));
+        bodies.push(BodyDef {
+            name: b.name.clone(),
+            object: object as u16,
+            mass,
+            inertia,
+            center0: center,
+            dofs,
+            first_id: bound.len() as u32,
+            local: pts.iter().map(|p| *p - center).collect(),
+            ghost_local: ghosts.clone(),
+        });
+        for (p, gh) in pts.iter().zip(&ghosts) {
+            bound.push(boundary(*p, *gh, Kind::Body, object));
+        }
+    }
+    for (name, w) in &waves {
+        if w.height > w.miche_limit() {
+            warnings.push(format!(
+                "bodies.{name}: waves of height {} m break at period {} s in depth {} m (Miche's limit 0.142 L tanh(kd) = {:.4} m)",
+                w.height, w.period, w.depth, w.miche_limit()
+            ));
+        }
+    }
+    for b in &c.bodies {
+        if let DofSpec::Waves { ramp_periods, .. } = b.x {
+            if ramp_periods < 2.0 {
+                warnings.push(format!(
+                    "bodies.{}.x: a ramp of {ramp_periods} periods is short: the paddle's start makes transients and a second harmonic (use 2 or more)",
+                    b.name
+                ));
+            }
+        }
+    }
     let particles = Particles::new(&bound, &fluid);
 
     // Domain: as set, or the particles' bounding box with margins (extra room above for splashes).
@@ -729,6 +976,17 @@ pub fn build(c: &Case) -> Result<Setup> {
         domain,
         periodic_x: c.domain.periodic_x,
         density_ratio_limits: (c.limits.density_ratio[0], c.limits.density_ratio[1]),
+        bodies,
+        contact_faces: surfaces.clone(),
+        damping: c
+            .damping
+            .iter()
+            .map(|d| DampingZone {
+                x0: d.x0,
+                x1: d.x1,
+                strength: d.strength,
+            })
+            .collect(),
     };
     if c.time.output < 0.2 * h / c0 {
         warnings.push(format!(
@@ -743,6 +1001,7 @@ pub fn build(c: &Case) -> Result<Setup> {
         phase_names,
         depth,
         warnings,
+        waves,
     })
 }
 

@@ -71,6 +71,47 @@ fn two_phase_hbp_resume_continues_bit_for_bit() {
     );
 }
 
+/// A floating body (free in x, z and rotation) and a driven paddle: the body's state is summed
+/// from its particles in cell order, so it too is independent of the thread count, and it is
+/// saved in the checkpoint.
+fn coarse_bodies(end: f64) -> boomsph::case::Case {
+    common::builtin(
+        "floating-box",
+        &[
+            "dp=0.025",
+            &format!("time.end={end}"),
+            "time.output=0.03",
+            "time.gauges=0.01",
+        ],
+    )
+}
+
+#[test]
+fn floating_body_runs_agree_bit_for_bit() {
+    threads_agree(&coarse_bodies(0.15), "bodies");
+}
+
+#[test]
+fn floating_body_resume_continues_bit_for_bit() {
+    let d_full = common::run_dir("resume_full_bodies");
+    common::run_case(&coarse_bodies(0.2), &d_full, 2, false);
+    let d = common::run_dir("resume_split_bodies");
+    common::run_case(&coarse_bodies(0.1), &d, 2, false);
+    let resumed = common::run_case(&coarse_bodies(0.2), &d, 2, true);
+    assert_eq!(resumed["status"], "finished");
+    let (a, _) = boomsph::checkpoint::load(&d_full.join("checkpoint")).unwrap();
+    let (b, _) = boomsph::checkpoint::load(&d.join("checkpoint")).unwrap();
+    assert!(a.bodies[0].vel.y.abs() > 1e-3, "the box is moving");
+    assert_eq!(
+        a, b,
+        "resumed state with a body differs from the uninterrupted run"
+    );
+    // bodies.csv holds one row per gauge time, none lost or doubled by the resume.
+    let full = std::fs::read_to_string(d_full.join("bodies.csv")).unwrap();
+    let split = std::fs::read_to_string(d.join("bodies.csv")).unwrap();
+    assert_eq!(full, split);
+}
+
 fn threads_agree(c: &boomsph::case::Case, label: &str) {
     let d1 = common::run_dir(&format!("threads_1_{label}"));
     let d2 = common::run_dir(&format!("threads_2_{label}"));
@@ -91,6 +132,11 @@ fn threads_agree(c: &boomsph::case::Case, label: &str) {
     assert_eq!(
         std::fs::read(d1.join("forces.csv")).unwrap(),
         std::fs::read(d2.join("forces.csv")).unwrap(),
+        "{label}"
+    );
+    assert_eq!(
+        std::fs::read(d1.join("bodies.csv")).ok(),
+        std::fs::read(d2.join("bodies.csv")).ok(),
         "{label}"
     );
 }

@@ -150,6 +150,67 @@ fn bad_cases_are_rejected_with_clear_messages() {
         &["geometry.fluid.0.fluid=crude"],
         &["geometry.fluid[0].fluid", "crude", "light-oil"],
     );
+    // Bodies and damping zones.
+    let body = format!(
+        "{GOOD}\n[[bodies]]\nname = \"b\"\nshape = \"box\"\nmin = [0.6, 0.3]\nmax = [0.8, 0.6]\ndensity = 500.0\n"
+    );
+    std::fs::write(dir.join("case.toml"), &body).unwrap();
+    let (code, out) = boomsph(&["check", "case.toml"], &dir);
+    assert_eq!(code, 0, "{out}");
+    check_case(
+        &dir,
+        &body,
+        &["bodies.0.x=floating"],
+        &["bodies[0].x", "\"floating\"", "locked", "tow"],
+    );
+    check_case(
+        &dir,
+        &body,
+        &["bodies.0.x={ tow = 0.3, speed = 2 }"],
+        &["bodies[0].x", "unknown key `speed`", "ramp"],
+    );
+    check_case(
+        &dir,
+        &body,
+        &["bodies.0.z={ waves = 0.05, period = 1.5, depth = 0.5 }"],
+        &["bodies[0].z", "x only"],
+    );
+    check_case(
+        &dir,
+        &body,
+        &["bodies.0.x={ waves = 0.05, period = 1.5 }"],
+        &["bodies[0].x", "needs `depth`"],
+    );
+    check_case(
+        &dir,
+        &body,
+        &["bodies.0.density=0"],
+        &["bodies[0].density", "mass"],
+    );
+    check_case(
+        &dir,
+        &body,
+        &["bodies.0.shape=circle"],
+        &["bodies[0].shape", "polygon"],
+    );
+    check_case(
+        &dir,
+        &body,
+        &["bodies.0.shape=polyline", "bodies.0.min=[0.6, 0.3]"],
+        &["bodies[0]", "points"],
+    );
+    check_case(
+        &dir,
+        &body,
+        &["bodies.0.x={ table = [[1.0, 0.0], [0.5, 0.1]] }"],
+        &["bodies[0].x.table", "increase"],
+    );
+    check_case(
+        &dir,
+        &format!("{body}\n[[damping]]\nx0 = 0.5\nx1 = 0.5\n"),
+        &[],
+        &["damping[0].x1", "differ"],
+    );
     check_case(&dir, "this is not toml", &[], &["case.toml", "line 1"]);
     let (code, out) = boomsph(&["check", "no-such-case"], &dir);
     assert_eq!(code, 1);

@@ -541,7 +541,7 @@ pub fn compute_rates(
     out: &mut Vec<Rates>,
 ) {
     // Boundary particles need only their continuity rate, and only under DBC; their forces are
-    // computed on demand ([`wall_forces`]).
+    // computed on demand ([`boundary_accelerations`]).
     let dbc = ctx.walls == WallModel::Dbc;
     macro_rules! run {
         ($v:expr, $d:expr) => {
@@ -573,16 +573,12 @@ pub fn compute_rates(
     }
 }
 
-/// The acceleration (without gravity) the fluid gives every boundary particle, in order, from
-/// the packed state: pressure and viscous terms as the fluid sees them, so that m_b times it is
-/// the exact reaction.
-pub fn wall_forces(ctx: &Context, n_bound: usize, visc: u8) -> Vec<Vector> {
+/// The acceleration (without gravity) the fluid gives each boundary particle in `idx`, from the
+/// packed state: pressure and viscous terms as the fluid sees them, so that m_b times it is the
+/// exact reaction.
+pub fn boundary_accelerations(ctx: &Context, idx: &[usize], visc: u8) -> Vec<Vector> {
     let run = |f: &(dyn Fn(usize) -> Rates + Sync)| -> Vec<Vector> {
-        (0..n_bound)
-            .into_par_iter()
-            .with_min_len(64)
-            .map(|i| f(i).acc)
-            .collect()
+        idx.par_iter().with_min_len(64).map(|&i| f(i).acc).collect()
     };
     match visc {
         VISC_ARTIFICIAL => run(&|i| ctx.particle::<VISC_ARTIFICIAL, DIFF_NONE, true>(i)),

@@ -7,6 +7,7 @@
 
 #![warn(missing_docs)]
 
+pub mod bodies;
 pub mod boundary;
 pub mod eos;
 pub mod forces;
@@ -20,3 +21,4 @@ pub mod probes;
 pub mod relax;
 pub mod rheology;
 pub mod solver;
+pub mod waves;

@@ -1,6 +1,6 @@
 //! Struct-of-arrays particle storage.
 //!
-//! Boundary particles (walls, and later moving walls and bodies) occupy indices `0..n_bound`,
+//! Boundary particles (fixed walls and the particles of rigid bodies) occupy indices `0..n_bound`,
 //! fluid particles `n_bound..len()`. Each block is kept in cell order by the neighbour search;
 //! `id` remembers every particle's original index so that outputs can be matched over time.
 
@@ -14,10 +14,12 @@ pub enum Kind {
     Fluid = 0,
     /// A fixed wall particle (dynamic boundary particle).
     Wall = 1,
+    /// A boundary particle of a rigid body (moved with the body, see [`crate::bodies`]).
+    Body = 2,
 }
 
 impl Kind {
-    /// Small integer code written to output files (0 fluid, 1 wall).
+    /// Small integer code written to output files (0 fluid, 1 wall, 2 body).
     pub fn code(self) -> u8 {
         self as u8
     }

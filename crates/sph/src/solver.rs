@@ -5,6 +5,8 @@
 //! momentum and continuity equations (forces), then the SPS stresses for the next evaluation. The
 //! Symplectic integrator calls it twice per step.
 
+use crate::bodies::{BodyDef, BodyState, DampingZone, Load};
+use crate::boundary::normals::Surface;
 use crate::boundary::{dbc, mdbc, Slip, WallModel};
 use crate::eos::Phase;
 use crate::forces::{sps, DensityDiffusion, Viscosity};
@@ -21,6 +23,12 @@ use std::time::{Duration, Instant};
 /// Extra width of a cell beyond the kernel support 2h, on each side, in units of h: the largest
 /// displacement for which the predictor's sort stays valid at the corrector.
 pub const CELL_SKIN: Real = 0.025;
+
+/// How close (in dp) a body particle may come to a fixed wall face: 1.5 dp leaves one particle
+/// spacing between the body's face (dp/2 outside its particles) and the wall's, room for one row
+/// of fluid particles at their natural spacing. Closer, the fluid trapped in the gap has nowhere
+/// to go at this resolution: its density passes 1.3 rho0 and the run stops.
+pub const CONTACT_CLEARANCE: Real = 1.5;
 
 /// Everything the solver needs to know about the physics and numerics of a run.
 #[derive(Clone, Debug, PartialEq)]
@@ -52,6 +60,12 @@ pub struct SolverConfig {
     pub periodic_x: bool,
     /// Allowed density range as a ratio of each phase's rho0: (min, max).
     pub density_ratio_limits: (Real, Real),
+    /// Rigid bodies; body `b`'s particles carry `object` = `bodies[b].object`.
+    pub bodies: Vec<BodyDef>,
+    /// The faces of the fixed walls, which bodies cannot cross (m).
+    pub contact_faces: Vec<Surface>,
+    /// Damping zones for the fluid's velocity.
+    pub damping: Vec<DampingZone>,
 }
 
 /// Wall-clock time spent in each stage (for `bench`).
@@ -138,6 +152,8 @@ pub struct SolverState {
     pub dt_next: Real,
     /// Particle arrays, in their current order.
     pub particles: Particles,
+    /// State of each rigid body, in the order of [`SolverConfig::bodies`].
+    pub bodies: Vec<BodyState>,
 }
 
 /// The SPH solver: particles, neighbour search, and the integrator's state.
@@ -162,6 +178,13 @@ pub struct Solver {
     wall_state: Vec<mdbc::BoundaryState>,
     /// Some phase is non-Newtonian (and the viscosity laminar): viscosities follow the shear.
     non_newtonian: bool,
+    /// Body states now and at the start of the step.
+    bodies: Vec<BodyState>,
+    bodies0: Vec<BodyState>,
+    /// Fluid load on each body from the last force evaluation (about its centre of mass).
+    loads: Vec<Load>,
+    /// For each object index, the body it is (if any).
+    body_of_object: Vec<Option<usize>>,
     timers: StageTimers,
 }
 
@@ -183,6 +206,7 @@ impl Solver {
                 .min(integrate::viscous_dt(config.h, nu_max))
                 .min(config.time_step.dt_max),
             particles,
+            bodies: config.bodies.iter().map(BodyDef::initial_state).collect(),
         };
         Self::from_state(config, state)
     }
@@ -207,6 +231,18 @@ impl Solver {
             .collect();
         let non_newtonian = !matches!(config.viscosity, Viscosity::Artificial { .. })
             && config.phases.iter().any(|p| !p.rheology.is_newtonian());
+        let n_obj = config
+            .bodies
+            .iter()
+            .map(|b| b.object as usize + 1)
+            .chain(state.particles.object.iter().map(|&o| o as usize + 1))
+            .max()
+            .unwrap_or(0);
+        let mut body_of_object = vec![None; n_obj];
+        for (b, d) in config.bodies.iter().enumerate() {
+            body_of_object[d.object as usize] = Some(b);
+        }
+        let n_bodies = config.bodies.len();
         let mut s = Solver {
             config,
             kernel,
@@ -226,6 +262,10 @@ impl Solver {
             phase_const,
             wall_state: Vec::new(),
             non_newtonian,
+            bodies: state.bodies,
+            bodies0: Vec::new(),
+            loads: vec![Load::default(); n_bodies],
+            body_of_object,
             timers: StageTimers::default(),
         };
         s.check()?;
@@ -240,7 +280,13 @@ impl Solver {
             step: self.step,
             dt_next: self.dt_next,
             particles: self.particles.clone(),
+            bodies: self.bodies.clone(),
         }
+    }
+
+    /// The state of each rigid body.
+    pub fn bodies(&self) -> &[BodyState] {
+        &self.bodies
     }
 
     /// The configuration.
@@ -365,6 +411,14 @@ impl Solver {
                     *v += (ra.acc + g) * half;
                 });
         }
+        if !self.bodies.is_empty() {
+            self.bodies0.clone_from(&self.bodies);
+            let t = self.time;
+            for (b, def) in self.config.bodies.iter().enumerate() {
+                self.bodies[b] = def.predictor(&self.bodies0[b], self.loads[b], g, t, half);
+            }
+            self.place_bodies();
+        }
         self.timers.integrate += t0.elapsed();
 
         // Corrector: rates at n + 1/2. The cells are 2h + 2 CELL_SKIN h wide, so the predictor's
@@ -422,6 +476,15 @@ impl Solver {
                     *r = corrector_density(rho0[i], *r, ra.drho, dt);
                 });
         }
+        if !self.bodies.is_empty() {
+            let t = self.time;
+            for (b, def) in self.config.bodies.iter().enumerate() {
+                self.bodies[b] = def.corrector(&self.bodies0[b], self.loads[b], g, t, dt);
+            }
+            self.contact();
+            self.place_bodies();
+        }
+        self.damp(dt);
         self.wrap_periodic();
         self.time += dt;
         self.step += 1;
@@ -445,6 +508,102 @@ impl Solver {
             });
         }
         Ok(dt)
+    }
+
+    /// Places every body particle rigidly from its body's current state: position, velocity and
+    /// ghost offset.
+    fn place_bodies(&mut self) {
+        let nb = self.particles.n_bound;
+        let defs = &self.config.bodies;
+        let states = &self.bodies;
+        let map = &self.body_of_object;
+        let p = &mut self.particles;
+        let (ids, objects) = (&p.id, &p.object);
+        p.pos[..nb]
+            .par_iter_mut()
+            .zip(p.vel[..nb].par_iter_mut())
+            .zip(p.ghost.par_iter_mut())
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, ((x, v), gh))| {
+                if let Some(b) = map[objects[i] as usize] {
+                    let def = &defs[b];
+                    let k = def
+                        .local_index(ids[i])
+                        .expect("body particle ids are the body's");
+                    (*x, *v, *gh) = def.place(&states[b], k);
+                }
+            });
+    }
+
+    /// Keeps bodies off the fixed walls: a body particle closer than [`CONTACT_CLEARANCE`] dp to
+    /// a wall face pushes the body back along the face normal by the deepest such penetration,
+    /// over its free translations, and its velocity into the wall is removed (a perfectly
+    /// inelastic contact; no friction).
+    fn contact(&mut self) {
+        if self.config.contact_faces.is_empty() {
+            return;
+        }
+        let clear = CONTACT_CLEARANCE * self.config.dp;
+        let faces = &self.config.contact_faces;
+        for (b, def) in self.config.bodies.iter().enumerate() {
+            if !def.has_free_dof() {
+                continue;
+            }
+            let s = self.bodies[b];
+            // Deepest penetration (m) and its direction, out of the wall.
+            let deepest = def
+                .local
+                .par_iter()
+                .enumerate()
+                .map(|(k, _)| {
+                    let (x, _, _) = def.place(&s, k);
+                    faces
+                        .iter()
+                        .filter_map(|f| f.nearest(x))
+                        .filter(|(_, d)| *d < clear && *d > 0.0)
+                        .map(|(q, d)| (clear - d, (x - q) / d))
+                        .fold((0.0, Vector::ZERO), |a, c| if c.0 > a.0 { c } else { a })
+                })
+                .reduce(|| (0.0, Vector::ZERO), |a, c| if c.0 > a.0 { c } else { a });
+            let (pen, n) = deepest;
+            if pen <= 0.0 {
+                continue;
+            }
+            let st = &mut self.bodies[b];
+            let free = |k: usize| def.dofs[k] == crate::bodies::Dof::Free;
+            let push = n * pen;
+            let into = st.vel.dot(n).min(0.0);
+            if free(0) {
+                st.center.x += push.x;
+                st.vel.x -= into * n.x;
+            }
+            if free(1) {
+                st.center.y += push.y;
+                st.vel.y -= into * n.y;
+            }
+        }
+    }
+
+    /// Applies the damping zones to the fluid's velocities after a step of `dt` (s).
+    fn damp(&mut self, dt: Real) {
+        if self.config.damping.is_empty() {
+            return;
+        }
+        let nb = self.particles.n_bound;
+        let zones = &self.config.damping;
+        let p = &mut self.particles;
+        let pos = &p.pos;
+        p.vel[nb..]
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(4096)
+            .for_each(|(k, v)| {
+                let x = pos[nb + k].x;
+                for z in zones {
+                    *v *= z.factor(x, dt);
+                }
+            });
     }
 
     /// Moves fluid particles that crossed a periodic side back into the domain.
@@ -481,7 +640,8 @@ impl Solver {
             self.non_newtonian,
         );
         let p = &self.particles;
-        let acc = interaction::wall_forces(&ctx, p.n_bound, visc);
+        let all: Vec<usize> = (0..p.n_bound).collect();
+        let acc = interaction::boundary_accelerations(&ctx, &all, visc);
         let mut out = vec![(Vector::ZERO, 0.0); n_objects];
         for (i, a) in acc.iter().enumerate() {
             let o = p.object[i] as usize;
@@ -603,6 +763,17 @@ impl Solver {
         );
         let nb = p.n_bound;
         interaction::compute_rates(&ctx, nb, p.len(), visc, diff, &mut self.rates);
+        if self.config.bodies.iter().any(BodyDef::has_free_dof) {
+            body_loads(
+                &ctx,
+                visc,
+                p,
+                &self.body_of_object,
+                &self.config.bodies,
+                &self.bodies,
+                &mut self.loads,
+            );
+        }
         // One pass over the fluid: the SPS stresses and the apparent viscosities for the next
         // evaluation, and the time-step limits (the new viscosities are the ones the next step
         // integrates with).
@@ -682,5 +853,32 @@ fn context<'a>(
         walls: config.walls,
         pc,
         grad,
+    }
+}
+
+/// The fluid's load on each body with a free DOF, from the packed state: the force summed over
+/// its particles and the moment about its current centre of mass, into `loads`.
+fn body_loads(
+    ctx: &Context,
+    visc: u8,
+    p: &Particles,
+    map: &[Option<usize>],
+    defs: &[BodyDef],
+    states: &[BodyState],
+    loads: &mut [Load],
+) {
+    let idx: Vec<usize> = (0..p.n_bound)
+        .filter(|&i| map[p.object[i] as usize].is_some_and(|b| defs[b].has_free_dof()))
+        .collect();
+    let acc = interaction::boundary_accelerations(ctx, &idx, visc);
+    for l in loads.iter_mut() {
+        *l = Load::default();
+    }
+    for (&i, a) in idx.iter().zip(&acc) {
+        let b = map[p.object[i] as usize].expect("a body particle");
+        let f = *a * p.mass[i];
+        let l = &mut loads[b];
+        l.force += f;
+        l.moment += (p.pos[i] - states[b].center).perp_dot(f);
     }
 }

@@ -9,7 +9,8 @@
 //! the two faces and the mirror lands in the fluid beside it. Where several walls meet (a slope
 //! laid on a tank floor), the nearest face can be buried inside another wall; a ghost node that
 //! lands among boundary particles (closer than 0.75 dp to one) is then rejected in favour of the
-//! next-nearest face, if that lies within 1.5 dp of the nearest. A particle with no such face
+//! next-nearest face (any segment or arc of any wall or body), if that lies within 1.5 dp of the
+//! nearest. A particle with no such face
 //! keeps the nearest one; mDBC gives it rho0 if its ghost sees no fluid.
 //!
 //! For moving walls and bodies the offsets are computed once, in the initial position, and turn
@@ -166,8 +167,16 @@ pub fn ghost_offsets(pos: &[Vector], surfaces: &[Surface], dp: Real) -> Vec<Vect
     let clear = |g: Vector| grid.near(g, 0.75 * dp).is_none();
     pos.iter()
         .map(|&p| {
-            let mut cands: Vec<(Vector, Real)> =
-                surfaces.iter().filter_map(|s| s.nearest(p)).collect();
+            // Every piece of every face is a candidate: the next-nearest face may be another
+            // side of the same outline (a paddle's front face for a floor particle under it).
+            let mut cands: Vec<(Vector, Real)> = surfaces
+                .iter()
+                .flat_map(|s| s.parts.iter())
+                .map(|q| {
+                    let n = q.nearest(p);
+                    (n, (p - n).length())
+                })
+                .collect();
             cands.sort_by(|a, b| a.1.total_cmp(&b.1));
             let Some(&(q0, d0)) = cands.first() else {
                 return Vector::ZERO;

@@ -1,0 +1,580 @@
+//! Validation of rigid bodies against hydrostatics (Archimedes) and of the numerical wave tank
+//! against linear wave theory. Like [`crate::validate`], each check reads a finished run folder,
+//! writes a figure into it and returns what it measured; the tests and `boomsph validate` judge.
+
+use crate::case::{Case, DofSpec, Gauge};
+use crate::plot::{line_plot, Series};
+use crate::validate::Table;
+use anyhow::{anyhow, bail, Result};
+use std::path::Path;
+
+/// The `--set` overrides of the floating-box validations, on top of the `floating-box` case:
+/// released 0.05 m above its draft (the case as it is); held fixed at its draft; towed at
+/// 0.3 m/s (reached through a 1.5 s ramp, longer than the heave period, so that the start does
+/// not set the box bobbing) with free heave and locked rotation, in a tank without damping zones,
+/// the level gauges moved to where the box does not pass.
+pub const FLOATING_VARIANTS: &[(&str, &[&str])] = &[
+    ("release", &[]),
+    (
+        "fixed",
+        &[
+            "bodies.0.min=[1.85, 0.4]",
+            "bodies.0.max=[2.15, 0.6]",
+            "bodies.0.x=locked",
+            "bodies.0.z=locked",
+            "bodies.0.rotation=locked",
+            "time.end=1.5",
+        ],
+    ),
+    (
+        "towed",
+        &[
+            "bodies.0.min=[2.85, 0.4]",
+            "bodies.0.max=[3.15, 0.6]",
+            "bodies.0.x={ tow = -0.3, ramp = 1.5 }",
+            "bodies.0.rotation=locked",
+            "damping=[]",
+            "gauges.0.x=0.5",
+            "gauges.1.x=3.6",
+            "time.end=3.5",
+        ],
+    ),
+];
+
+/// The first body of a case as a box: (width, height, bottom below the centre of mass) (m),
+/// its mass (kg/m), and the density of the water it floats in (kg/m^3).
+fn box_body(case: &Case) -> Result<(f64, f64, f64, f64, f64)> {
+    let b = case
+        .bodies
+        .first()
+        .ok_or_else(|| anyhow!("the case has no body"))?;
+    let (Some(min), Some(max)) = (b.min, b.max) else {
+        bail!("the body check needs a box body");
+    };
+    let (w, h) = (max[0] - min[0], max[1] - min[1]);
+    let mass = if b.mass > 0.0 {
+        b.mass
+    } else {
+        b.density * w * h
+    };
+    let cz = b.center.map_or(0.5 * (min[1] + max[1]), |c| c[1]);
+    let fluid = case
+        .geometry
+        .fluid
+        .first()
+        .map(|f| match f {
+            crate::case::FluidShape::Box { fluid, .. }
+            | crate::case::FluidShape::Polygon { fluid, .. } => fluid.clone(),
+        })
+        .unwrap_or_else(|| "water".into());
+    Ok((w, h, cz - min[1], mass, case.fluids[&fluid].rho0))
+}
+
+/// The mean free-surface level (m) over the elevation gauges at each gauges.csv row.
+fn mean_level(run: &Path, case: &Case) -> Result<(Vec<f64>, Vec<f64>)> {
+    let g = Table::read(&run.join("gauges.csv"))?;
+    let names: Vec<String> = case
+        .gauges
+        .iter()
+        .filter_map(|g| match g {
+            Gauge::Elevation { name, .. } => Some(format!("{name}.elevation_m")),
+            _ => None,
+        })
+        .collect();
+    if names.is_empty() {
+        bail!("the body check needs elevation gauges away from the body");
+    }
+    let cols: Vec<Vec<f64>> = names.iter().map(|n| g.column(n)).collect::<Result<_>>()?;
+    let t = g.column("time_s")?;
+    let level = (0..t.len())
+        .map(|i| cols.iter().map(|c| c[i]).sum::<f64>() / cols.len() as f64)
+        .collect();
+    Ok((t, level))
+}
+
+/// Mean of `y` over the samples with `t` in `lo..=hi`.
+fn mean_over(t: &[f64], y: &[f64], lo: f64, hi: f64) -> f64 {
+    let v: Vec<f64> = t
+        .iter()
+        .zip(y)
+        .filter(|(t, _)| **t >= lo - 1e-9 && **t <= hi + 1e-9)
+        .map(|(_, y)| *y)
+        .collect();
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+/// What the released floating box did.
+#[derive(Clone, Debug)]
+pub struct Heave {
+    /// Archimedes draft M / (rho B) (m).
+    pub draft_expected: f64,
+    /// Measured draft at the end: mean surface level minus the box's bottom, over the last
+    /// second (m).
+    pub draft: f64,
+    /// Heave period from the extremes of z (s).
+    pub period: f64,
+    /// Damping ratio from the logarithmic decrement of successive extremes (-).
+    pub damping_ratio: f64,
+    /// The extremes used: (time s, displacement from the final position m).
+    pub extremes: Vec<(f64, f64)>,
+    /// Largest rotation over the run (rad).
+    pub max_angle: f64,
+}
+
+/// The released floating box: its final draft against Archimedes, its heave period and damping.
+pub fn floating_box(run: &Path) -> Result<Heave> {
+    let case = crate::case::load_run_case(run)?;
+    let (w, hgt, below, mass, rho) = box_body(&case)?;
+    let name = &case.bodies[0].name;
+    let b = Table::read(&run.join("bodies.csv"))?;
+    let t = b.column("time_s")?;
+    let z = b.column(&format!("{name}.z_m"))?;
+    let ang = b.column(&format!("{name}.angle_rad"))?;
+    let (tl, level) = mean_level(run, &case)?;
+    let t_end = *t.last().ok_or_else(|| anyhow!("bodies.csv is empty"))?;
+    let z_end = mean_over(&t, &z, t_end - 1.0, t_end);
+    let level_end = mean_over(&tl, &level, t_end - 1.0, t_end);
+    let draft = level_end - (z_end - below);
+    // Local extremes of z - z_end, alternate in sign, the first five larger than 10% of the
+    // first (later ones are as small as what the tank's residual sloshing adds).
+    let d: Vec<f64> = z.iter().map(|z| z - z_end).collect();
+    let mut ext: Vec<(f64, f64)> = Vec::new();
+    for i in 1..d.len().saturating_sub(1) {
+        let is_ext = (d[i] > d[i - 1] && d[i] >= d[i + 1]) || (d[i] < d[i - 1] && d[i] <= d[i + 1]);
+        if !is_ext {
+            continue;
+        }
+        if let Some(last) = ext.last() {
+            if last.1.signum() == d[i].signum() {
+                // Same side: keep the larger.
+                if d[i].abs() > last.1.abs() {
+                    ext.pop();
+                    ext.push((t[i], d[i]));
+                }
+                continue;
+            }
+        }
+        ext.push((t[i], d[i]));
+    }
+    let first = ext.first().map_or(0.0, |e| e.1.abs());
+    let ext: Vec<(f64, f64)> = ext
+        .into_iter()
+        .take_while(|e| e.1.abs() > 0.1 * first)
+        .take(5)
+        .collect();
+    if ext.len() < 3 {
+        bail!("the box made fewer than three clear heave extremes: {ext:?}");
+    }
+    let half_periods: Vec<f64> = ext.windows(2).map(|w| w[1].0 - w[0].0).collect();
+    let period = 2.0 * half_periods.iter().sum::<f64>() / half_periods.len() as f64;
+    let decs: Vec<f64> = ext
+        .windows(2)
+        .map(|w| (w[0].1.abs() / w[1].1.abs()).ln())
+        .collect();
+    let delta = 2.0 * decs.iter().sum::<f64>() / decs.len() as f64;
+    let damping_ratio = delta / (4.0 * std::f64::consts::PI.powi(2) + delta * delta).sqrt();
+    let draft_expected = mass / (rho * w);
+    let _ = hgt;
+    let series = vec![
+        Series {
+            label: "box centre z - final (m)".into(),
+            points: t.iter().zip(&d).map(|(a, b)| (*a, *b)).collect(),
+            line: true,
+            colour: 0,
+        },
+        Series {
+            label: "extremes used".into(),
+            points: ext.clone(),
+            line: false,
+            colour: 1,
+        },
+    ];
+    line_plot(
+        &run.join("heave.png"),
+        &format!("Floating box: heave period {period:.3} s, damping ratio {damping_ratio:.3}"),
+        "t (s)",
+        "z - z_final (m)",
+        &series,
+        true,
+    )?;
+    Ok(Heave {
+        draft_expected,
+        draft,
+        period,
+        damping_ratio,
+        extremes: ext,
+        max_angle: ang.iter().fold(0.0, |a: f64, b| a.max(b.abs())),
+    })
+}
+
+/// A body held fixed: the fluid's vertical force against the weight of the water it displaces.
+#[derive(Clone, Debug)]
+pub struct Displacement {
+    /// Mean fluid force on the body, vertical, over the last 0.5 s (N/m).
+    pub fz: f64,
+    /// rho g B (level - bottom) with the measured surface level (N/m).
+    pub displaced_weight: f64,
+}
+
+/// Buoyancy of the fixed body.
+pub fn fixed_body(run: &Path) -> Result<Displacement> {
+    let case = crate::case::load_run_case(run)?;
+    let (w, _, below, _, rho) = box_body(&case)?;
+    let name = &case.bodies[0].name;
+    let b = Table::read(&run.join("bodies.csv"))?;
+    let t = b.column("time_s")?;
+    let fz = b.column(&format!("{name}.fz_N_per_m"))?;
+    let z = b.column(&format!("{name}.z_m"))?;
+    let (tl, level) = mean_level(run, &case)?;
+    let t_end = *t.last().ok_or_else(|| anyhow!("bodies.csv is empty"))?;
+    let fz_m = mean_over(&t, &fz, t_end - 0.5, t_end);
+    let level_m = mean_over(&tl, &level, t_end - 0.5, t_end);
+    let g = case.physics.gravity[1].abs();
+    let displaced_weight = rho * g * w * (level_m - (z[0] - below));
+    Ok(Displacement {
+        fz: fz_m,
+        displaced_weight,
+    })
+}
+
+/// A towed body in calm water.
+#[derive(Clone, Debug)]
+pub struct Towed {
+    /// Prescribed speed after the ramp (m/s).
+    pub speed: f64,
+    /// Largest |vx - speed| after the ramp (m/s).
+    pub speed_error: f64,
+    /// Archimedes draft (m).
+    pub draft_expected: f64,
+    /// Largest heave |z - z0| after the ramp (m): how far the box leaves its floating position.
+    pub heave: f64,
+    /// Mean heave z - z0 over the last second (m): the sinkage (squat) of the towed box.
+    pub sinkage: f64,
+    /// Mean tow force (the x constraint load) over the last second (N/m).
+    pub tow_force: f64,
+}
+
+/// The towed body: speed after the ramp, heave, and the tow force from bodies.csv.
+pub fn towed(run: &Path) -> Result<Towed> {
+    let case = crate::case::load_run_case(run)?;
+    let (w, _, below, mass, rho) = box_body(&case)?;
+    let body = &case.bodies[0];
+    let DofSpec::Tow { speed, ramp } = body.x else {
+        bail!("the towed check needs bodies.0.x = {{ tow = SPEED, ramp = S }}");
+    };
+    let name = &body.name;
+    let b = Table::read(&run.join("bodies.csv"))?;
+    let t = b.column("time_s")?;
+    let vx = b.column(&format!("{name}.vx_m_s"))?;
+    let z = b.column(&format!("{name}.z_m"))?;
+    let fx = b.column(&format!("{name}.constraint_fx_N_per_m"))?;
+    let draft_expected = mass / (rho * w);
+    let mut speed_error: f64 = 0.0;
+    let mut heave: f64 = 0.0;
+    for i in 0..t.len() {
+        if t[i] > ramp {
+            speed_error = speed_error.max((vx[i] - speed).abs());
+            heave = heave.max((z[i] - z[0]).abs());
+        }
+    }
+    let t_end = *t.last().ok_or_else(|| anyhow!("bodies.csv is empty"))?;
+    let tow_force = mean_over(&t, &fx, t_end - 1.0, t_end);
+    let sinkage = mean_over(&t, &z, t_end - 1.0, t_end) - z[0];
+    let _ = below;
+    let series = vec![
+        Series {
+            label: "tow force (N/m)".into(),
+            points: t.iter().zip(&fx).map(|(a, b)| (*a, *b)).collect(),
+            line: true,
+            colour: 0,
+        },
+        Series {
+            label: "heave z - z0 (mm)".into(),
+            points: t
+                .iter()
+                .zip(&z)
+                .map(|(a, b)| (*a, 1e3 * (b - z[0])))
+                .collect(),
+            line: true,
+            colour: 1,
+        },
+    ];
+    line_plot(
+        &run.join("towed.png"),
+        &format!("Towed box at {speed} m/s: tow force and heave"),
+        "t (s)",
+        "N/m, mm",
+        &series,
+        true,
+    )?;
+    Ok(Towed {
+        speed,
+        speed_error,
+        draft_expected,
+        heave,
+        sinkage,
+        tow_force,
+    })
+}
+
+/// The regular-wave check of a run with a piston wave maker.
+#[derive(Clone, Debug)]
+pub struct WaveCheck {
+    /// The waves the case asks for.
+    pub target: sph::waves::PistonWaves,
+    /// Analysis window (s).
+    pub window: (f64, f64),
+    /// Per gauge: distance from the paddle's rest face (m) and the local wave height 2 |Z| from
+    /// the first harmonic of the elevation over the window (m).
+    pub local: Vec<(f64, f64)>,
+    /// Incident wave height from the least-squares separation of incident and reflected waves
+    /// over all gauges (Goda and Suzuki 1976, extended to several gauges) (m).
+    pub incident_height: f64,
+    /// Reflection coefficient |R| / |I| (-).
+    pub reflection: f64,
+    /// Wavelength that fits the gauges best (m).
+    pub wavelength: f64,
+}
+
+/// Complex numbers as (re, im) pairs, for the wave separation.
+type C = (f64, f64);
+fn cmul(a: C, b: C) -> C {
+    (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0)
+}
+fn cexp(phi: f64) -> C {
+    (phi.cos(), phi.sin())
+}
+fn cabs(a: C) -> f64 {
+    a.0.hypot(a.1)
+}
+
+/// Least-squares incident and reflected complex amplitudes (I, R) with
+/// Z_j = I e^(-i k x_j) + R e^(i k x_j), and the residual sum of squares.
+fn separate(xs: &[f64], zs: &[C], k: f64) -> (C, C, f64) {
+    // Normal equations of the 2x2 complex system, A^H A u = A^H z.
+    let cols: Vec<(C, C)> = xs.iter().map(|x| (cexp(-k * x), cexp(k * x))).collect();
+    let conj = |a: C| (a.0, -a.1);
+    let mut m = [[(0.0, 0.0); 2]; 2];
+    let mut b = [(0.0, 0.0); 2];
+    for ((a, r), z) in cols.iter().zip(zs) {
+        let row = [*a, *r];
+        for i in 0..2 {
+            for j in 0..2 {
+                let p = cmul(conj(row[i]), row[j]);
+                m[i][j] = (m[i][j].0 + p.0, m[i][j].1 + p.1);
+            }
+            let p = cmul(conj(row[i]), *z);
+            b[i] = (b[i].0 + p.0, b[i].1 + p.1);
+        }
+    }
+    let det = {
+        let a = cmul(m[0][0], m[1][1]);
+        let c = cmul(m[0][1], m[1][0]);
+        (a.0 - c.0, a.1 - c.1)
+    };
+    let inv_det = {
+        let n = det.0 * det.0 + det.1 * det.1;
+        (det.0 / n, -det.1 / n)
+    };
+    let sub = |a: C, c: C| (a.0 - c.0, a.1 - c.1);
+    let i_amp = cmul(sub(cmul(m[1][1], b[0]), cmul(m[0][1], b[1])), inv_det);
+    let r_amp = cmul(sub(cmul(m[0][0], b[1]), cmul(m[1][0], b[0])), inv_det);
+    let res = cols
+        .iter()
+        .zip(zs)
+        .map(|((a, r), z)| {
+            let f = cmul(*a, i_amp);
+            let g = cmul(*r, r_amp);
+            let e = (z.0 - f.0 - g.0, z.1 - f.1 - g.1);
+            e.0 * e.0 + e.1 * e.1
+        })
+        .sum();
+    (i_amp, r_amp, res)
+}
+
+/// The regular waves of a run: local heights at the gauges between 2 and 4 wavelengths from the
+/// paddle, the incident height, reflection coefficient and wavelength from a least-squares
+/// separation of incident and reflected waves over those gauges, in a window of whole periods
+/// that starts once the full-height train and its reflection from the damping zone have reached
+/// every gauge (ramp + (2 x_zone - x_gauge) / c_g + T, the group velocity c_g from linear theory).
+pub fn waves(run: &Path) -> Result<WaveCheck> {
+    let case = crate::case::load_run_case(run)?;
+    let (body, height, period, depth, ramp_periods) = case
+        .bodies
+        .iter()
+        .find_map(|b| match b.x {
+            DofSpec::Waves {
+                height,
+                period,
+                depth,
+                ramp_periods,
+            } => Some((b, height, period, depth, ramp_periods)),
+            _ => None,
+        })
+        .ok_or_else(|| anyhow!("the wave check needs a body with x = {{ waves = ... }}"))?;
+    let g = case.physics.gravity[1].abs();
+    let target = sph::waves::PistonWaves::new(height, period, depth, g);
+    let l = target.wavelength();
+    let x_paddle = crate::setup::body_outline(body)
+        .iter()
+        .map(|p| p.x)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let tab = Table::read(&run.join("gauges.csv"))?;
+    let t = tab.column("time_s")?;
+    let mut gauges: Vec<(f64, Vec<f64>)> = Vec::new();
+    for gd in &case.gauges {
+        if let Gauge::Elevation { name, x } = gd {
+            let dist = x - x_paddle;
+            if dist >= 2.0 * l - 1e-6 && dist <= 4.0 * l + 1e-6 {
+                gauges.push((dist, tab.column(&format!("{name}.elevation_m"))?));
+            }
+        }
+    }
+    if gauges.len() < 3 {
+        bail!(
+            "the wave check needs at least three elevation gauges between 2 and 4 wavelengths ({:.3} to {:.3} m) from the paddle's face at x = {x_paddle}",
+            2.0 * l + x_paddle,
+            4.0 * l + x_paddle
+        );
+    }
+    let x_zone = case
+        .damping
+        .iter()
+        .map(|d| d.x0.min(d.x1))
+        .fold(f64::INFINITY, f64::min);
+    let x_zone = if x_zone.is_finite() {
+        x_zone - x_paddle
+    } else {
+        bail!("the wave check needs a damping zone");
+    };
+    let x_min = gauges.iter().map(|g| g.0).fold(f64::INFINITY, f64::min);
+    let t_a = ramp_periods * period + (2.0 * x_zone - x_min) / target.group_velocity() + period;
+    let t_end = *t.last().ok_or_else(|| anyhow!("gauges.csv is empty"))?;
+    let n_per = ((t_end - t_a) / period + 1e-6).floor();
+    if n_per < 3.0 {
+        bail!(
+            "the run ends at t = {t_end:.2} s; the wave check needs it to reach t = {:.2} s (three periods after the window opens at {t_a:.2} s)",
+            t_a + 3.0 * period
+        );
+    }
+    let t_b = t_a + n_per * period;
+    let w = target.omega();
+    // First-harmonic complex amplitude over the window (trapezoidal rule on the samples).
+    let harmonic = |eta: &[f64]| -> C {
+        let (mut re, mut im) = (0.0, 0.0);
+        let mean = mean_over(&t, eta, t_a, t_b);
+        for i in 1..t.len() {
+            let (t0, t1) = (t[i - 1], t[i]);
+            if t0 < t_a - 1e-9 || t1 > t_b + 1e-9 {
+                continue;
+            }
+            let dt = t1 - t0;
+            for (tt, e) in [(t0, eta[i - 1]), (t1, eta[i])] {
+                let v = e - mean;
+                re += 0.5 * dt * v * (w * tt).cos();
+                im -= 0.5 * dt * v * (w * tt).sin();
+            }
+        }
+        let s = 2.0 / (t_b - t_a);
+        (re * s, im * s)
+    };
+    let zs: Vec<C> = gauges.iter().map(|g| harmonic(&g.1)).collect();
+    let xs: Vec<f64> = gauges.iter().map(|g| g.0).collect();
+    let local: Vec<(f64, f64)> = xs
+        .iter()
+        .zip(&zs)
+        .map(|(x, z)| (*x, 2.0 * cabs(*z)))
+        .collect();
+    // The wave number that fits best, searched within 20% of the theory, then refined.
+    let k0 = target.k;
+    let mut best = (f64::INFINITY, k0);
+    for i in 0..=400 {
+        let k = k0 * (0.8 + 0.4 * i as f64 / 400.0);
+        let (_, _, res) = separate(&xs, &zs, k);
+        if res < best.0 {
+            best = (res, k);
+        }
+    }
+    let (mut lo, mut hi) = (best.1 - 0.001 * k0, best.1 + 0.001 * k0);
+    for _ in 0..60 {
+        let m1 = lo + (hi - lo) / 3.0;
+        let m2 = hi - (hi - lo) / 3.0;
+        if separate(&xs, &zs, m1).2 < separate(&xs, &zs, m2).2 {
+            hi = m2;
+        } else {
+            lo = m1;
+        }
+    }
+    let k_fit = 0.5 * (lo + hi);
+    let (ia, ra, _) = separate(&xs, &zs, k_fit);
+    let check = WaveCheck {
+        target,
+        window: (t_a, t_b),
+        local,
+        incident_height: 2.0 * cabs(ia),
+        reflection: cabs(ra) / cabs(ia),
+        wavelength: std::f64::consts::TAU / k_fit,
+    };
+    // Figure: the elevation at the first and last gauges, and the window.
+    let mut series: Vec<Series> = [0, gauges.len() - 1]
+        .iter()
+        .enumerate()
+        .map(|(c, &j)| Series {
+            label: format!("{:.2} L from the paddle", gauges[j].0 / l),
+            points: t
+                .iter()
+                .zip(&gauges[j].1)
+                .map(|(a, b)| (*a, *b - depth))
+                .collect(),
+            line: true,
+            colour: c,
+        })
+        .collect();
+    series.push(Series {
+        label: "analysis window".into(),
+        points: vec![(t_a, 0.0), (t_b, 0.0)],
+        line: false,
+        colour: 5,
+    });
+    line_plot(
+        &run.join("waves.png"),
+        &format!(
+            "Waves T = {period} s, H = {height} m: incident {:.4} m, Kr {:.3}",
+            check.incident_height, check.reflection
+        ),
+        "t (s)",
+        "surface elevation (m)",
+        &series,
+        false,
+    )?;
+    Ok(check)
+}
+
+/// Periods (s) of the wave validation (the issue's: depth 0.5 m, H = 0.04 m).
+pub const WAVE_PERIODS: &[f64] = &[1.0, 1.5, 2.0];
+
+/// The `--set` overrides that turn the `waves` case into the flume for waves of height `height`
+/// and period `period` in its 0.5 m depth: gauges at 2, 2 1/3, ..., 4 wavelengths from the
+/// paddle, the damping zone from 4 L + 0.5 m over 1.5 L, the tank ending with it (rounded up to
+/// 0.2 m so that common dp values fit), and a run long enough for four periods of analysis.
+pub fn wave_variant_sets(height: f64, period: f64) -> Vec<String> {
+    let depth = 0.5;
+    let w = sph::waves::PistonWaves::new(height, period, depth, 9.81);
+    let l = w.wavelength();
+    let zone = 4.0 * l + 0.5;
+    let end = ((zone + 1.5 * l) / 0.2).ceil() * 0.2;
+    let ramp = 3.0;
+    let t_a = ramp * period + (2.0 * zone - 2.0 * l) / w.group_velocity() + period;
+    let mut s = vec![
+        format!("bodies.0.x={{ waves = {height}, period = {period}, depth = {depth}, ramp_periods = {ramp} }}"),
+        format!("geometry.fluid.0.max=[{end:.1}, {depth}]"),
+        format!("geometry.wall.0.max=[{end:.1}, 0.9]"),
+        format!("damping.0.x0={zone:.3}"),
+        format!("damping.0.x1={end:.1}"),
+        format!("time.end={:.1}", (t_a + 4.0 * period + 0.5).ceil()),
+    ];
+    for j in 0..7 {
+        s.push(format!("gauges.{j}.x={:.4}", l * (2.0 + j as f64 / 3.0)));
+    }
+    s
+}

@@ -1,0 +1,176 @@
+//! Rigid bodies (issue 5, validations 1, 2 and 4) at CI resolution, dp = 0.025 m (the box is
+//! 12 x 8 particles, the water 20 rows deep); `boomsph validate floating-box` runs them at the
+//! case's dp and docs/validation.md reports both.
+//!
+//! References: Archimedes (a floating body displaces its own weight of water; a fixed one feels
+//! the weight of what it displaces) and the prescribed motion itself. Tolerances (the issue's):
+//! the released box's final draft within 2% of M / (rho B), the fixed box's vertical fluid force
+//! within 2% of rho g B (level - bottom); a towed body's x speed equal to the prescribed one to
+//! rounding after the ramp. At dp = 0.02 the first two came out at 0.77% and 0.45%. A body force
+//! summed over the wrong particles, a sign error in the coupling or a body lattice off its faces
+//! by dp/2 (which, while this was written, pushed the box sideways with 10 N/m at rest and rolled
+//! it by 0.5 rad) shows up here.
+
+mod common;
+
+use boomsph::validate_bodies::{self, FLOATING_VARIANTS};
+
+fn variant(name: &str, extra: &[&str]) -> boomsph::case::Case {
+    let (_, sets) = FLOATING_VARIANTS.iter().find(|v| v.0 == name).unwrap();
+    let mut all: Vec<&str> = sets.to_vec();
+    all.push("dp=0.025");
+    all.extend_from_slice(extra);
+    common::builtin("floating-box", &all)
+}
+
+#[test]
+fn released_box_settles_to_its_archimedes_draft() {
+    let c = variant("release", &["time.end=4.0"]);
+    let dir = common::run_dir("bodies_release");
+    let s = common::run_case(&c, &dir, 2, false);
+    assert_eq!(s["status"], "finished");
+    let h = validate_bodies::floating_box(&dir).unwrap();
+    let rel = (h.draft - h.draft_expected).abs() / h.draft_expected;
+    assert!(
+        rel <= 0.02,
+        "draft {:.4} m, Archimedes {:.4} m ({:.2}%)",
+        h.draft,
+        h.draft_expected,
+        100.0 * rel
+    );
+    // It oscillates and the oscillation decays: a period near the estimate from the
+    // hydrostatic stiffness and the mass with an added mass of 0.5 to 2 times it, and a damping
+    // ratio between 0 and 0.3 (a positive decrement: no energy created).
+    let t0 = 2.0 * std::f64::consts::PI * (30.0f64 / (1000.0 * 9.81 * 0.3)).sqrt();
+    assert!(
+        h.period > t0 * 1.5f64.sqrt() && h.period < t0 * 3.0f64.sqrt(),
+        "heave period {:.3} s (dry-mass estimate {t0:.3} s)",
+        h.period
+    );
+    assert!(
+        h.damping_ratio > 0.0 && h.damping_ratio < 0.3,
+        "damping ratio {}",
+        h.damping_ratio
+    );
+}
+
+#[test]
+fn fixed_box_carries_the_weight_of_the_displaced_water() {
+    let c = variant("fixed", &["time.end=1.0"]);
+    let dir = common::run_dir("bodies_fixed");
+    common::run_case(&c, &dir, 2, false);
+    let d = validate_bodies::fixed_body(&dir).unwrap();
+    let rel = (d.fz - d.displaced_weight).abs() / d.displaced_weight;
+    assert!(
+        rel <= 0.02,
+        "fluid force {:.2} N/m, displaced weight {:.2} N/m ({:.2}%)",
+        d.fz,
+        d.displaced_weight,
+        100.0 * rel
+    );
+}
+
+/// The prescribed x speed is exact after the ramp, the tow line pulls against the drag, and the
+/// free heave stays bounded (the 2% of the issue is checked at full resolution by `validate`,
+/// see docs/validation.md for what the closed tank's sloshing does to it).
+#[test]
+fn towed_box_keeps_its_speed() {
+    let c = variant(
+        "towed",
+        &["time.end=2.0", "bodies.0.x={ tow = -0.3, ramp = 1.0 }"],
+    );
+    let dir = common::run_dir("bodies_towed");
+    common::run_case(&c, &dir, 2, false);
+    let k = validate_bodies::towed(&dir).unwrap();
+    assert_eq!(k.speed, -0.3);
+    assert!(k.speed_error <= 1e-12, "speed off by {}", k.speed_error);
+    assert!(k.tow_force < -1.0, "tow force {} N/m", k.tow_force);
+    assert!(k.heave < 0.1 * k.draft_expected, "heave {} m", k.heave);
+}
+
+/// The body's particles keep their places in the body's frame to rounding over a run, whatever
+/// it does: its shape cannot drift.
+#[test]
+fn body_particles_stay_rigid() {
+    let c = variant("release", &["time.end=0.3"]);
+    let setup = boomsph::setup::build(&c).unwrap();
+    let mut s = sph::solver::Solver::new(setup.config, setup.particles).unwrap();
+    while s.time() < 0.3 {
+        s.step().unwrap();
+    }
+    let def = &s.config().bodies[0];
+    let st = s.bodies()[0];
+    assert!(st.vel.length() > 1e-3, "the box is moving");
+    let p = s.particles();
+    let mut n = 0;
+    for i in 0..p.n_bound {
+        if let Some(k) = def.local_index(p.id[i]) {
+            let local = sph::bodies::rotate(p.pos[i] - st.center, -st.angle);
+            assert!(
+                (local - def.local[k]).length() < 1e-12,
+                "particle {} drifted by {:e} m",
+                p.id[i],
+                (local - def.local[k]).length()
+            );
+            n += 1;
+        }
+    }
+    assert_eq!(n, def.local.len());
+}
+
+/// A box twice as dense as water, resting on the tank floor (its face one particle spacing above
+/// the floor's, a row of fluid between), stays there: its particles never come closer than
+/// 1.5 dp to the floor's face and it neither sinks into the floor nor lifts off. (Landing on the
+/// floor at speed is not tested: the film of fluid under a falling box cannot drain at this
+/// resolution, and a box sinking from 0.15 m drove its density past the 1.3 rho0 limit.)
+#[test]
+fn heavy_box_rests_on_the_floor() {
+    let text = r#"
+name = "rest"
+dp = 0.025
+[time]
+end = 1.0
+output = 0.1
+gauges = 0.02
+[[geometry.fluid]]
+shape = "box"
+min = [0.0, 0.0]
+max = [1.0, 0.4]
+[[geometry.wall]]
+shape = "tank"
+min = [0.0, 0.0]
+max = [1.0, 0.7]
+[[bodies]]
+name = "stone"
+shape = "box"
+min = [0.4, 0.025]
+max = [0.6, 0.125]
+density = 2000.0
+rotation = "locked"
+"#;
+    let c = boomsph::case::load(
+        &boomsph::case::Source {
+            label: "rest".into(),
+            text: text.into(),
+        },
+        &[],
+    )
+    .unwrap();
+    let dir = common::run_dir("bodies_rest");
+    let s = common::run_case(&c, &dir, 2, false);
+    assert_eq!(s["status"], "finished");
+    let b = boomsph::validate::Table::read(&dir.join("bodies.csv")).unwrap();
+    let z = b.column("stone.z_m").unwrap();
+    let rest = 0.075;
+    let lowest = z.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(
+        lowest >= rest - 1e-9,
+        "the box went {} m into the floor",
+        rest - lowest
+    );
+    let highest = z.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        highest < rest + 0.1 * c.dp,
+        "the box lifted off to z = {highest}"
+    );
+}
