@@ -369,7 +369,12 @@ fn real_main(cli: Cli) -> Result<()> {
                 for &period in boomsph::validate_bodies::WAVE_PERIODS {
                     let vsets = boomsph::validate_bodies::wave_variant_sets(0.04, period);
                     let dir = out.join(format!("T{period}"));
-                    run_variant(&base, &vsets, &sets, &dir, quiet, threads)?;
+                    if !existing {
+                        run_variant(&base, &vsets, &sets, &dir, quiet, threads)?;
+                    } else if !dir.join("case.toml").exists() {
+                        println!("T = {period} s: no run in {} (skipped)", dir.display());
+                        continue;
+                    }
                     let w = boomsph::validate_bodies::waves(&dir)?;
                     let h_err = (w.incident_height / w.target.height - 1.0).abs();
                     let l_err = (w.wavelength / w.target.wavelength() - 1.0).abs();
@@ -409,7 +414,12 @@ fn real_main(cli: Cli) -> Result<()> {
                 for (name, vsets) in boomsph::validate_bodies::FLOATING_VARIANTS {
                     let vsets: Vec<String> = vsets.iter().map(|s| s.to_string()).collect();
                     let dir = out.join(name);
-                    run_variant(&base, &vsets, &sets, &dir, quiet, threads)?;
+                    if !existing {
+                        run_variant(&base, &vsets, &sets, &dir, quiet, threads)?;
+                    } else if !dir.join("summary.json").exists() {
+                        println!("{name}: no finished run in {} (skipped)", dir.display());
+                        continue;
+                    }
                     let (ok, line) = match *name {
                         "release" => {
                             let h = boomsph::validate_bodies::floating_box(&dir)?;

@@ -599,6 +599,17 @@ pub fn build(c: &Case) -> Result<Setup> {
         ));
     }
     let body_pts: Vec<Vec<Vector>> = c.bodies.iter().map(|b| body_points(b, dp)).collect();
+    for b in &c.bodies {
+        if let (Some(lo), Some(hi)) = (b.min, b.max) {
+            let n = [(hi[0] - lo[0]) / dp, (hi[1] - lo[1]) / dp];
+            if n.iter().any(|k| (k - k.round()).abs() > 1e-6) {
+                warnings.push(format!(
+                    "bodies.{}: the box is {:.3} x {:.3} dp, not a whole number: its particles do not sit dp/2 inside all its faces, which leaves a gap at one face (and mDBC ghosts that reach far)",
+                    b.name, n[0], n[1]
+                ));
+            }
+        }
+    }
     for (b, pts) in c.bodies.iter().zip(&body_pts) {
         if pts.is_empty() {
             bail!(

@@ -398,6 +398,11 @@ fn separate(xs: &[f64], zs: &[C], k: f64) -> (C, C, f64) {
 /// that starts once the full-height train and its reflection from the damping zone have reached
 /// every gauge (ramp + (2 x_zone - x_gauge) / c_g + T, the group velocity c_g from linear theory).
 pub fn waves(run: &Path) -> Result<WaveCheck> {
+    waves_between(run, 2.0, 4.0)
+}
+
+/// [`waves`] over the gauges between `from` and `to` wavelengths from the paddle.
+pub fn waves_between(run: &Path, from: f64, to: f64) -> Result<WaveCheck> {
     let case = crate::case::load_run_case(run)?;
     let (body, height, period, depth, ramp_periods) = case
         .bodies
@@ -425,16 +430,17 @@ pub fn waves(run: &Path) -> Result<WaveCheck> {
     for gd in &case.gauges {
         if let Gauge::Elevation { name, x } = gd {
             let dist = x - x_paddle;
-            if dist >= 2.0 * l - 1e-6 && dist <= 4.0 * l + 1e-6 {
+            // Gauges placed at the range's ends to a few digits count.
+            if dist >= (from - 0.001) * l && dist <= (to + 0.001) * l {
                 gauges.push((dist, tab.column(&format!("{name}.elevation_m"))?));
             }
         }
     }
     if gauges.len() < 3 {
         bail!(
-            "the wave check needs at least three elevation gauges between 2 and 4 wavelengths ({:.3} to {:.3} m) from the paddle's face at x = {x_paddle}",
-            2.0 * l + x_paddle,
-            4.0 * l + x_paddle
+            "the wave check needs at least three elevation gauges between {from} and {to} wavelengths ({:.3} to {:.3} m) from the paddle's face at x = {x_paddle}",
+            from * l + x_paddle,
+            to * l + x_paddle
         );
     }
     let x_zone = case
@@ -558,13 +564,19 @@ pub const WAVE_PERIODS: &[f64] = &[1.0, 1.5, 2.0];
 /// paddle, the damping zone from 4 L + 0.5 m over 1.5 L, the tank ending with it (rounded up to
 /// 0.2 m so that common dp values fit), and a run long enough for four periods of analysis.
 pub fn wave_variant_sets(height: f64, period: f64) -> Vec<String> {
+    flume_sets(height, period, 2.0, 4.0)
+}
+
+/// The overrides of [`wave_variant_sets`] with the seven gauges spread from `from` to `to`
+/// wavelengths and the damping zone starting 0.5 m beyond the last.
+pub fn flume_sets(height: f64, period: f64, from: f64, to: f64) -> Vec<String> {
     let depth = 0.5;
     let w = sph::waves::PistonWaves::new(height, period, depth, 9.81);
     let l = w.wavelength();
-    let zone = 4.0 * l + 0.5;
+    let zone = to * l + 0.5;
     let end = ((zone + 1.5 * l) / 0.2).ceil() * 0.2;
     let ramp = 3.0;
-    let t_a = ramp * period + (2.0 * zone - 2.0 * l) / w.group_velocity() + period;
+    let t_a = ramp * period + (2.0 * zone - from * l) / w.group_velocity() + period;
     let mut s = vec![
         format!("bodies.0.x={{ waves = {height}, period = {period}, depth = {depth}, ramp_periods = {ramp} }}"),
         format!("geometry.fluid.0.max=[{end:.1}, {depth}]"),
@@ -574,7 +586,43 @@ pub fn wave_variant_sets(height: f64, period: f64) -> Vec<String> {
         format!("time.end={:.1}", (t_a + 4.0 * period + 0.5).ceil()),
     ];
     for j in 0..7 {
-        s.push(format!("gauges.{j}.x={:.4}", l * (2.0 + j as f64 / 3.0)));
+        s.push(format!(
+            "gauges.{j}.x={:.4}",
+            l * (from + (to - from) * j as f64 / 6.0)
+        ));
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The separation recovers incident and reflected amplitudes and the wave number from exact
+    /// complex amplitudes at gauges a third of a wavelength apart, and finds R = 0 for a
+    /// progressive wave.
+    #[test]
+    fn separation_recovers_incident_and_reflected_waves() {
+        let k = 2.2;
+        let l = std::f64::consts::TAU / k;
+        let xs: Vec<f64> = (0..7).map(|j| l * (2.0 + j as f64 / 3.0)).collect();
+        let (i_amp, r_amp) = ((0.02, 0.005), (-0.001, 0.0015));
+        let zs: Vec<C> = xs
+            .iter()
+            .map(|x| {
+                let a = cmul(cexp(-k * x), i_amp);
+                let b = cmul(cexp(k * x), r_amp);
+                (a.0 + b.0, a.1 + b.1)
+            })
+            .collect();
+        let (ia, ra, res) = separate(&xs, &zs, k);
+        assert!(res < 1e-20);
+        assert!((ia.0 - i_amp.0).abs() < 1e-12 && (ia.1 - i_amp.1).abs() < 1e-12);
+        assert!((ra.0 - r_amp.0).abs() < 1e-12 && (ra.1 - r_amp.1).abs() < 1e-12);
+        // A wrong wave number leaves a residual.
+        assert!(separate(&xs, &zs, 1.05 * k).2 > 1e-8);
+        let prog: Vec<C> = xs.iter().map(|x| cmul(cexp(-k * x), i_amp)).collect();
+        let (_, r0, _) = separate(&xs, &prog, k);
+        assert!(cabs(r0) < 1e-12);
+    }
 }

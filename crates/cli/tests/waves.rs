@@ -1,0 +1,89 @@
+//! The numerical wave tank at CI resolution (issue 5, validation 3 reduced): T = 1.0 s waves of
+//! H = 0.04 m in 0.5 m of water at dp = 0.025 (20 rows in the depth, H = 1.6 dp, L = 60 dp),
+//! gauges from 1 to 5/3 wavelengths from the paddle, so that the run is 12 s.
+//! `boomsph validate waves` runs the issue's set-up; docs/validation.md, section 15, reports it.
+//!
+//! Reference: linear theory (the dispersion relation; Biesel's transfer function for the stroke).
+//! Tolerances (the issue's): wavelength within 3% of the dispersion relation, reflection
+//! coefficient under 10% with the damping zone; the paddle's motion is the Biesel stroke to
+//! rounding. NOT checked here: the issue's incident height within 5%. At this resolution the
+//! height between 1 and 5/3 L is 6.5% low (0.0374 m; the waves lose height as they travel, 2% per
+//! wavelength at dp = 0.02), so the height criterion is not met at CI resolution and is left to
+//! the ignored full-resolution test below, which does not pass yet either (5.5% low at
+//! dp = 0.02). The run prints the height for the record.
+
+mod common;
+
+fn flume(period: f64, from: f64, to: f64, dp: &str) -> boomsph::case::Case {
+    let sets = boomsph::validate_bodies::flume_sets(0.04, period, from, to);
+    let mut all: Vec<&str> = sets.iter().map(|s| s.as_str()).collect();
+    all.push(dp);
+    all.push("time.output=0.5");
+    common::builtin("waves", &all)
+}
+
+#[test]
+fn piston_waves_have_the_dispersion_wavelength_and_little_reflection() {
+    let (from, to) = (1.0, 5.0 / 3.0);
+    let c = flume(1.0, from, to, "dp=0.025");
+    let dir = common::run_dir("waves_T1");
+    let s = common::run_case(&c, &dir, 2, false);
+    assert_eq!(s["status"], "finished");
+    let w = boomsph::validate_bodies::waves_between(&dir, from, to).unwrap();
+    let l_err = (w.wavelength / w.target.wavelength() - 1.0).abs();
+    assert!(
+        l_err <= 0.03,
+        "wavelength {:.3} m, theory {:.3} m",
+        w.wavelength,
+        w.target.wavelength()
+    );
+    assert!(w.reflection < 0.10, "reflection {}", w.reflection);
+    // The paddle follows (S/2) sin(omega t) exactly after its ramp: to the ten digits bodies.csv
+    // keeps of t and x (a omega 5e-9 s + 5e-12 m, under 1e-9 m).
+    let b = boomsph::validate::Table::read(&dir.join("bodies.csv")).unwrap();
+    let t = b.column("time_s").unwrap();
+    let x = b.column("paddle.x_m").unwrap();
+    let (a, om) = (0.5 * w.target.stroke, w.target.omega());
+    let x0 = x[0];
+    let mut checked = 0;
+    for (t, x) in t.iter().zip(&x) {
+        if *t > 3.0 {
+            let expect = x0 + a * (om * t).sin();
+            assert!(
+                (x - expect).abs() < 1e-9,
+                "paddle at {x} m, expected {expect} m at t = {t}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 100);
+    // The height is printed for the record (see the module documentation).
+    println!(
+        "incident height {:.4} m (target {} m), wavelength {:.3} m (theory {:.3} m), reflection {:.3}",
+        w.incident_height,
+        w.target.height,
+        w.wavelength,
+        w.target.wavelength(),
+        w.reflection
+    );
+}
+
+/// The issue's validation 3 for T = 1.5 s at dp = 0.02 (about an hour on 2 cores):
+/// `cargo test --release --test waves -- --ignored`. It fails at present: the incident height is
+/// 5.5% low (docs/validation.md, section 15).
+#[test]
+#[ignore]
+fn piston_wave_height_full_resolution() {
+    let c = flume(1.5, 2.0, 4.0, "dp=0.02");
+    let dir = common::run_dir("waves_T1.5_full");
+    common::run_case(&c, &dir, rayon::current_num_threads(), false);
+    let w = boomsph::validate_bodies::waves(&dir).unwrap();
+    let h_err = (w.incident_height / w.target.height - 1.0).abs();
+    assert!(
+        h_err <= 0.05,
+        "incident height {:.4} m, target {} m ({:.1}%)",
+        w.incident_height,
+        w.target.height,
+        100.0 * h_err
+    );
+}
