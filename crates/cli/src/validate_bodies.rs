@@ -41,9 +41,9 @@ pub const FLOATING_VARIANTS: &[(&str, &[&str])] = &[
     ),
 ];
 
-/// The first body of a case as a box: (width, height, bottom below the centre of mass) (m),
+/// The first body of a case as a box: (width, bottom below the centre of mass) (m),
 /// its mass (kg/m), and the density of the water it floats in (kg/m^3).
-fn box_body(case: &Case) -> Result<(f64, f64, f64, f64, f64)> {
+fn box_body(case: &Case) -> Result<(f64, f64, f64, f64)> {
     let b = case
         .bodies
         .first()
@@ -67,7 +67,7 @@ fn box_body(case: &Case) -> Result<(f64, f64, f64, f64, f64)> {
             | crate::case::FluidShape::Polygon { fluid, .. } => fluid.clone(),
         })
         .unwrap_or_else(|| "water".into());
-    Ok((w, h, cz - min[1], mass, case.fluids[&fluid].rho0))
+    Ok((w, cz - min[1], mass, case.fluids[&fluid].rho0))
 }
 
 /// The mean free-surface level (m) over the elevation gauges at each gauges.csv row.
@@ -124,7 +124,7 @@ pub struct Heave {
 /// The released floating box: its final draft against Archimedes, its heave period and damping.
 pub fn floating_box(run: &Path) -> Result<Heave> {
     let case = crate::case::load_run_case(run)?;
-    let (w, hgt, below, mass, rho) = box_body(&case)?;
+    let (w, below, mass, rho) = box_body(&case)?;
     let name = &case.bodies[0].name;
     let b = Table::read(&run.join("bodies.csv"))?;
     let t = b.column("time_s")?;
@@ -174,7 +174,6 @@ pub fn floating_box(run: &Path) -> Result<Heave> {
     let delta = 2.0 * decs.iter().sum::<f64>() / decs.len() as f64;
     let damping_ratio = delta / (4.0 * std::f64::consts::PI.powi(2) + delta * delta).sqrt();
     let draft_expected = mass / (rho * w);
-    let _ = hgt;
     let series = vec![
         Series {
             label: "box centre z - final (m)".into(),
@@ -219,7 +218,7 @@ pub struct Displacement {
 /// Buoyancy of the fixed body.
 pub fn fixed_body(run: &Path) -> Result<Displacement> {
     let case = crate::case::load_run_case(run)?;
-    let (w, _, below, _, rho) = box_body(&case)?;
+    let (w, below, _, rho) = box_body(&case)?;
     let name = &case.bodies[0].name;
     let b = Table::read(&run.join("bodies.csv"))?;
     let t = b.column("time_s")?;
@@ -257,7 +256,7 @@ pub struct Towed {
 /// The towed body: speed after the ramp, heave, and the tow force from bodies.csv.
 pub fn towed(run: &Path) -> Result<Towed> {
     let case = crate::case::load_run_case(run)?;
-    let (w, _, below, mass, rho) = box_body(&case)?;
+    let (w, _, mass, rho) = box_body(&case)?;
     let body = &case.bodies[0];
     let DofSpec::Tow { speed, ramp } = body.x else {
         bail!("the towed check needs bodies.0.x = {{ tow = SPEED, ramp = S }}");
@@ -280,7 +279,6 @@ pub fn towed(run: &Path) -> Result<Towed> {
     let t_end = *t.last().ok_or_else(|| anyhow!("bodies.csv is empty"))?;
     let tow_force = mean_over(&t, &fx, t_end - 1.0, t_end);
     let sinkage = mean_over(&t, &z, t_end - 1.0, t_end) - z[0];
-    let _ = below;
     let series = vec![
         Series {
             label: "tow force (N/m)".into(),
