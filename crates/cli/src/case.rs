@@ -9,6 +9,16 @@ use std::path::Path;
 /// The built-in cases: (name, one-line description, TOML text).
 pub const BUILTIN: &[(&str, &str, &str)] = &[
     (
+        "boom",
+        "The paper's tank: boom C towed at 0.30 m/s into 0.01 m of heavy oil, waves H = 0.1 m, T = 2 s",
+        include_str!("../../../cases/boom.toml"),
+    ),
+    (
+        "boom-short",
+        "Boom C towed at 0.30 m/s into 0.05 m of heavy oil in a 5 m tank, dp = 0.05 m, 4 s",
+        include_str!("../../../cases/boom-short.toml"),
+    ),
+    (
         "still-water",
         "1 m of water at rest in a 1 m wide tank, DBC walls, 2 s: hydrostatic pressure check",
         include_str!("../../../cases/still-water.toml"),
@@ -92,6 +102,15 @@ pub struct Case {
     /// Damping zones that absorb waves.
     #[serde(default)]
     pub damping: Vec<Damping>,
+    /// An oil boom (a rigid body made from the float and skirt settings), see docs/boom.md.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub boom: Option<crate::boom::Boom>,
+    /// The oil slick in front of the boom.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub slick: Option<crate::boom::Slick>,
+    /// The oil of the slick: a fluid under [fluids] or a library fluid (light-oil, heavy-oil).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub oil: String,
     /// Probes written to gauges.csv.
     #[serde(default)]
     pub gauges: Vec<Gauge>,
@@ -105,6 +124,24 @@ impl Case {
     /// (in `fluids` order), which is also the order of the solver's phase table.
     pub fn phase_index(&self, name: &str) -> Option<u8> {
         self.fluids.keys().position(|k| k == name).map(|k| k as u8)
+    }
+
+    /// Every rigid body: the case's `bodies`, then the boom (named "boom") if there is one.
+    pub fn all_bodies(&self) -> Result<Vec<Body>> {
+        let mut v = self.bodies.clone();
+        if let Some((b, _)) = crate::boom::boom_body(self)? {
+            v.push(b);
+        }
+        Ok(v)
+    }
+
+    /// Names of every rigid body, in bodies.csv order.
+    pub fn body_names(&self) -> Vec<String> {
+        let mut v: Vec<String> = self.bodies.iter().map(|b| b.name.clone()).collect();
+        if self.boom.is_some() {
+            v.push(crate::boom::BOOM_BODY.into());
+        }
+        v
     }
 }
 
@@ -384,6 +421,9 @@ pub struct Body {
     /// Rotation about the centre of mass.
     #[serde(default = "d_free")]
     pub rotation: DofSpec,
+    /// Particle positions made by a generator (the boom), used instead of filling the shape.
+    #[serde(skip)]
+    pub particles: Option<Vec<sph::math::Vector>>,
 }
 
 /// How one degree of freedom of a body moves. In a case file: `"free"`, `"locked"`, or a table
@@ -740,6 +780,9 @@ fn merge_fluid_library(table: &mut toml::Table) {
     names.push(name_of(
         table.get("physics").and_then(|p| p.get("wall_fluid")),
     ));
+    if let Some(oil) = table.get("oil").and_then(|x| x.as_str()) {
+        names.push(oil.to_string());
+    }
     let fluids = table
         .entry("fluids")
         .or_insert_with(|| toml::Value::Table(toml::Table::new()));
@@ -1176,6 +1219,13 @@ pub fn validate(c: &Case) -> Result<()> {
     let mut body_names = std::collections::HashSet::new();
     for (i, b) in c.bodies.iter().enumerate() {
         let key = format!("bodies[{i}]");
+        if c.boom.is_some() && b.name == crate::boom::BOOM_BODY {
+            return Err(range_err(
+                &format!("{key}.name"),
+                "\"boom\"",
+                "another name: \"boom\" is the [boom] section's body",
+            ));
+        }
         if b.name.is_empty() || b.name.contains([',', '"', '\n', '.']) {
             return Err(range_err(
                 &format!("{key}.name"),
@@ -1327,6 +1377,34 @@ pub fn validate(c: &Case) -> Result<()> {
             }
         }
     }
+    if let Some(b) = &c.boom {
+        validate_boom(c, b, &one_of)?;
+    }
+    if let Some(sl) = &c.slick {
+        if c.boom.is_none() {
+            bail!("key `slick`: a slick lies in front of a boom: add a [boom] section");
+        }
+        if c.oil.is_empty() {
+            bail!("key `oil`: the slick needs an oil: set oil = \"heavy-oil\" or \"light-oil\" (or a fluid under [fluids])");
+        }
+        within("slick.thickness", sl.thickness, 1e-6, 100.0, "m")?;
+        within("slick.length", sl.length, 1e-6, 1e4, "m")?;
+        within("slick.gap", sl.gap, 0.0, 1e4, "m")?;
+        within("slick.cluster_radius", sl.cluster_radius, 1.0, 10.0, "dp")?;
+        within(
+            "slick.failure_threshold",
+            sl.failure_threshold,
+            0.0,
+            1.0,
+            "fraction of the oil's mass",
+        )?;
+    }
+    if !c.oil.is_empty() {
+        fluid_known("oil", &c.oil)?;
+        if c.oil == "water" {
+            return Err(range_err("oil", "\"water\"", "an oil, not water"));
+        }
+    }
     for (i, d) in c.damping.iter().enumerate() {
         let key = format!("damping[{i}]");
         within(&format!("{key}.x0"), d.x0, -1e6, 1e6, "m")?;
@@ -1432,7 +1510,107 @@ pub fn validate(c: &Case) -> Result<()> {
     Ok(())
 }
 
-/// The case as TOML with every default filled in.
+/// A check that a string setting is one of the allowed values.
+type OneOf = dyn Fn(&str, &str, &[&str]) -> Result<()>;
+
+/// Checks a `[boom]` section.
+fn validate_boom(c: &Case, b: &crate::boom::Boom, one_of: &OneOf) -> Result<()> {
+    one_of("boom.type", &b.kind, crate::boom::SKIRT_TYPES)?;
+    within("boom.x", b.x, -1e6, 1e6, "m")?;
+    if let Some(z) = b.waterline {
+        within("boom.waterline", z, -1e6, 1e6, "m")?;
+    }
+    within(
+        "boom.float_width",
+        b.float_width,
+        2.0 * c.dp,
+        100.0,
+        "m, at least 2 dp",
+    )?;
+    within(
+        "boom.float_height",
+        b.float_height,
+        2.0 * c.dp,
+        100.0,
+        "m, at least 2 dp",
+    )?;
+    if let Some(d) = b.draft {
+        within(
+            "boom.draft",
+            d,
+            0.0,
+            b.float_height,
+            "m, between 0 and the float height",
+        )?;
+    }
+    within("boom.skirt_height", b.skirt_height, 0.0, 100.0, "m")?;
+    if let Some(h1) = b.h1 {
+        within(
+            "boom.h1",
+            h1,
+            0.0,
+            b.skirt_height,
+            "m, between 0 and skirt_height",
+        )?;
+    }
+    within(
+        "boom.angle",
+        b.angle,
+        1.0,
+        89.0,
+        "degrees from the vertical",
+    )?;
+    within("boom.skirt_thickness", b.skirt_thickness, 0.0, 10.0, "m")?;
+    within(
+        "boom.speed",
+        b.speed,
+        -20.0,
+        20.0,
+        "m/s toward the front (-x)",
+    )?;
+    within("boom.ramp", b.ramp, 0.0, 1e4, "s")?;
+    one_of("boom.pitch", &b.pitch, &["locked", "free"])?;
+    one_of("boom.heave", &b.heave, &["free", "locked"])?;
+    if b.kind == "custom" {
+        if b.skirt.is_empty() {
+            bail!("key `boom.skirt`: a custom boom needs skirt segments, e.g. [{{ kind = \"line\", length = 0.5, angle = 0 }}, {{ kind = \"arc\", radius = 0.3, angle = 45 }}]");
+        }
+        for (i, s) in b.skirt.iter().enumerate() {
+            let key = format!("boom.skirt[{i}]");
+            match s {
+                crate::boom::Segment::Line { length, angle } => {
+                    within(&format!("{key}.length"), *length, 1e-6, 100.0, "m")?;
+                    within(
+                        &format!("{key}.angle"),
+                        *angle,
+                        -90.0,
+                        90.0,
+                        "degrees from the vertical, + toward the front",
+                    )?;
+                }
+                crate::boom::Segment::Arc { radius, angle } => {
+                    within(&format!("{key}.radius"), *radius, 1e-6, 100.0, "m")?;
+                    within(
+                        &format!("{key}.angle"),
+                        *angle,
+                        -90.0,
+                        90.0,
+                        "degrees from the vertical, + toward the front",
+                    )?;
+                }
+            }
+        }
+    } else if !b.skirt.is_empty() {
+        bail!(
+            "key `boom.skirt`: skirt segments are for type = \"custom\"; type {} has its own",
+            b.kind
+        );
+    }
+    crate::boom::waterline(c, b)?;
+    Ok(())
+}
+
+/// The case as TOML, every default filled in.
 pub fn to_toml(c: &Case) -> String {
     toml::to_string(c).expect("a validated case always serialises")
 }

@@ -2,8 +2,10 @@
 //! validation and plots. `main.rs` is a thin command-line layer over it.
 
 pub mod bench;
+pub mod boom;
 pub mod case;
 pub mod checkpoint;
+pub mod oil;
 pub mod output;
 pub mod plot;
 pub mod run;

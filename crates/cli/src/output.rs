@@ -194,3 +194,113 @@ pub fn pvd_text(frames: &[(f64, String)]) -> String {
     s.push_str("  </Collection>\n</VTKFile>\n");
     s
 }
+
+/// One particle file read back: the arrays `render`, `report` and the tests need, in id order.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Frame {
+    /// Positions (m).
+    pub pos: Vec<[f32; 2]>,
+    /// Velocities (m/s).
+    pub vel: Vec<[f32; 2]>,
+    /// Phase index.
+    pub phase: Vec<u8>,
+    /// Kind code (0 fluid, 1 wall, 2 body).
+    pub kind: Vec<u8>,
+    /// Wall or body index, -1 for fluid.
+    pub body: Vec<i32>,
+}
+
+/// Reads a particle file written by [`vtp_bytes`] (appended raw binary, UInt64 headers).
+pub fn read_vtp(path: &Path) -> Result<Frame> {
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let bad =
+        |what: &str| anyhow::anyhow!("{}: not a boomsph particle file ({what})", path.display());
+    let start = bytes
+        .windows(4)
+        .position(|w| w == b"   _")
+        .ok_or_else(|| bad("no appended data"))?
+        + 4;
+    let head = std::str::from_utf8(&bytes[..start]).map_err(|_| bad("header is not text"))?;
+    let n: usize = head
+        .split("NumberOfPoints=\"")
+        .nth(1)
+        .and_then(|s| s.split('"').next())
+        .and_then(|s| s.parse().ok())
+        .ok_or_else(|| bad("no NumberOfPoints"))?;
+    // The byte range of a named array.
+    let array = |name: &str| -> Result<&[u8]> {
+        let tag = format!("Name=\"{name}\"");
+        let line = head
+            .lines()
+            .find(|l| l.contains(&tag))
+            .ok_or_else(|| bad(&format!("no array {name}")))?;
+        let off: usize = line
+            .split("offset=\"")
+            .nth(1)
+            .and_then(|s| s.split('"').next())
+            .and_then(|s| s.parse().ok())
+            .ok_or_else(|| bad("no offset"))?;
+        let at = start + off;
+        let len = bytes
+            .get(at..at + 8)
+            .map(|b| u64::from_le_bytes(b.try_into().expect("8 bytes")) as usize)
+            .ok_or_else(|| bad("truncated"))?;
+        bytes
+            .get(at + 8..at + 8 + len)
+            .ok_or_else(|| bad("truncated"))
+    };
+    let f32s = |b: &[u8]| -> Vec<f32> {
+        b.chunks_exact(4)
+            .map(|c| f32::from_le_bytes(c.try_into().expect("4 bytes")))
+            .collect()
+    };
+    let xy = |v: Vec<f32>| -> Vec<[f32; 2]> { v.chunks_exact(3).map(|c| [c[0], c[1]]).collect() };
+    let frame = Frame {
+        pos: xy(f32s(array("Points")?)),
+        vel: xy(f32s(array("Velocity")?)),
+        phase: array("Phase")?.to_vec(),
+        kind: array("Kind")?.to_vec(),
+        body: array("Body")?
+            .chunks_exact(4)
+            .map(|c| i32::from_le_bytes(c.try_into().expect("4 bytes")))
+            .collect(),
+    };
+    if [
+        frame.pos.len(),
+        frame.vel.len(),
+        frame.phase.len(),
+        frame.kind.len(),
+        frame.body.len(),
+    ]
+    .iter()
+    .any(|&k| k != n)
+    {
+        return Err(bad("array lengths differ from NumberOfPoints"));
+    }
+    Ok(frame)
+}
+
+/// The frames of a run folder: (time s, path of the particle file), from parts.pvd.
+pub fn run_frames(run: &Path) -> Result<Vec<(f64, std::path::PathBuf)>> {
+    let pvd = run.join("parts.pvd");
+    let text = std::fs::read_to_string(&pvd).with_context(|| {
+        format!(
+            "cannot read {} (is {} a run folder?)",
+            pvd.display(),
+            run.display()
+        )
+    })?;
+    let mut out = Vec::new();
+    for l in text.lines().filter(|l| l.contains("<DataSet")) {
+        let attr = |k: &str| {
+            l.split(&format!("{k}=\""))
+                .nth(1)
+                .and_then(|s| s.split('"').next())
+                .map(str::to_string)
+        };
+        if let (Some(t), Some(f)) = (attr("timestep"), attr("file")) {
+            out.push((t.parse().unwrap_or(0.0), run.join(f)));
+        }
+    }
+    Ok(out)
+}

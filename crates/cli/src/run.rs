@@ -125,8 +125,7 @@ pub fn force_header(case: &Case) -> String {
 /// supply (the tow-line force of a towed body, the paddle's push).
 pub fn body_header(case: &Case) -> String {
     let mut h = String::from("time_s");
-    for b in &case.bodies {
-        let n = &b.name;
+    for n in &case.body_names() {
         let _ = write!(
             h,
             ",{n}.x_m,{n}.z_m,{n}.angle_rad,{n}.vx_m_s,{n}.vz_m_s,{n}.omega_rad_s,\
@@ -145,7 +144,7 @@ pub fn force_rows(case: &Case, s: &mut Solver) -> Result<(String, String)> {
     let mut brow = row.clone();
     let nw = case.geometry.wall.len();
     let forces = s
-        .object_forces(nw + case.bodies.len())
+        .object_forces(nw + s.config().bodies.len())
         .map_err(|e| anyhow!("{e}"))?;
     for (f, m) in &forces[..nw] {
         let _ = write!(row, ",{:.9e},{:.9e},{:.9e}", f.x, f.y, m);
@@ -206,6 +205,8 @@ fn clear_previous(out: &Path) -> Result<()> {
         "gauges.csv",
         "forces.csv",
         "bodies.csv",
+        "oil.csv",
+        "slick.csv",
         "parts.pvd",
     ] {
         let p = out.join(f);
@@ -271,6 +272,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
         eprintln!("warning: {w}");
     }
     let initial_phases = phase_totals(&particles, phase_names.len());
+    let oil_probe = crate::oil::OilProbe::new(case)?;
     let ckdir = out.join("checkpoint");
     let (mut solver, mut meta) = if opts.resume {
         let old_case = crate::case::load_run_case(out)
@@ -301,8 +303,30 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
             &force_header(case),
             meta.force_rows,
         )?;
-        if !case.bodies.is_empty() {
+        if !case.body_names().is_empty() {
             truncate_csv(&out.join("bodies.csv"), &body_header(case), meta.force_rows)?;
+        }
+        if oil_probe.is_some() {
+            // One oil.csv row per output frame; slick.csv rows up to the checkpoint's time.
+            truncate_csv(
+                &out.join("oil.csv"),
+                crate::oil::OIL_HEADER,
+                meta.frames.len() as u64,
+            )?;
+            let t_ck = meta.frames.last().map_or(0.0, |f| f.0);
+            let text = std::fs::read_to_string(out.join("slick.csv")).unwrap_or_default();
+            let mut keep = format!("{}\n", crate::oil::SLICK_HEADER);
+            for l in text.lines().skip(1) {
+                if l.split(',')
+                    .next()
+                    .and_then(|x| x.parse::<f64>().ok())
+                    .is_some_and(|x| x <= t_ck + 1e-9)
+                {
+                    keep.push_str(l);
+                    keep.push('\n');
+                }
+            }
+            write_atomic(&out.join("slick.csv"), keep.as_bytes())?;
         }
         (s, meta)
     } else {
@@ -318,10 +342,20 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
             &out.join("forces.csv"),
             format!("{}\n", force_header(case)).as_bytes(),
         )?;
-        if !case.bodies.is_empty() {
+        if !case.body_names().is_empty() {
             write_atomic(
                 &out.join("bodies.csv"),
                 format!("{}\n", body_header(case)).as_bytes(),
+            )?;
+        }
+        if oil_probe.is_some() {
+            write_atomic(
+                &out.join("oil.csv"),
+                format!("{}\n", crate::oil::OIL_HEADER).as_bytes(),
+            )?;
+            write_atomic(
+                &out.join("slick.csv"),
+                format!("{}\n", crate::oil::SLICK_HEADER).as_bytes(),
             )?;
         }
         (s, RunMeta::default())
@@ -343,6 +377,13 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
         solver.prepare_output().map_err(|e| anyhow!("{e}"))?;
         let name = format!("parts/part_{:04}.vtp", meta.next_frame);
         write_atomic(&out.join(&name), &vtp_bytes(solver))?;
+        if let Some(probe) = &oil_probe {
+            let (row, slick) = probe.rows(solver, meta.next_frame as usize);
+            append_line(&out.join("oil.csv"), &row)?;
+            if !slick.is_empty() {
+                append_line(&out.join("slick.csv"), slick.trim_end())?;
+            }
+        }
         meta.frames.push((solver.time(), name));
         meta.next_frame += 1;
         write_atomic(&out.join("parts.pvd"), pvd_text(&meta.frames).as_bytes())?;
@@ -368,7 +409,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
     let write_gauges = |solver: &mut Solver, meta: &mut RunMeta| -> Result<()> {
         let (frow, brow) = force_rows(case, solver)?;
         append_line(&out.join("forces.csv"), &frow)?;
-        if !case.bodies.is_empty() {
+        if !case.body_names().is_empty() {
             append_line(&out.join("bodies.csv"), &brow)?;
         }
         meta.force_rows += 1;
@@ -497,6 +538,14 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
             }),
         );
     }
+    let oil = match (&oil_probe, &case.slick) {
+        (Some(_), Some(sl)) => {
+            let text = std::fs::read_to_string(out.join("oil.csv")).unwrap_or_default();
+            let rho_o = case.fluids.get(&case.oil).map_or(1000.0, |f| f.rho0);
+            crate::oil::summarize(&text, sl.failure_threshold, rho_o * case.dp * case.dp)
+        }
+        _ => serde_json::Value::Null,
+    };
     let summary = json!({
         "program": "boomsph",
         "version": env!("CARGO_PKG_VERSION"),
@@ -530,6 +579,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
         "metrics": {
             "max_fluid_speed_m_s": vmax,
             "max_fluid_speed_over_outputs_m_s": meta.max_speed,
+            "oil": oil,
         },
     });
     write_atomic(

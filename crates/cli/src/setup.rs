@@ -77,6 +77,9 @@ fn outline_arr(pts: &[Vector]) -> Vec<[f64; 2]> {
 /// corner lo of its bounding box (so that a box's rows lie dp/2 inside its faces) that fall
 /// inside its outline, all of them or those within `layers` dp of the face.
 fn body_points(b: &Body, dp: Real) -> Vec<Vector> {
+    if let Some(p) = &b.particles {
+        return p.clone();
+    }
     if b.shape == "polyline" {
         // Rows parallel to the centre line, dp apart across the thickness, each spaced about dp
         // along its (mitred) offset line.
@@ -219,7 +222,11 @@ pub fn estimate_particles(c: &Case) -> f64 {
             }
         };
     }
-    for b in &c.bodies {
+    for b in &c.all_bodies().unwrap_or_default() {
+        if let Some(p) = &b.particles {
+            n += p.len() as f64;
+            continue;
+        }
         let pts = body_outline(b);
         let (area, _, _) = polygon_properties(&pts);
         n += if b.layers > 0 {
@@ -479,9 +486,36 @@ pub fn build(c: &Case) -> Result<Setup> {
         xmax: Real,
         zmin: Real,
     }
+    let all_bodies = c.all_bodies()?;
+    // The slick (if any) comes first, so that its rows replace the water's under it.
+    let mut fluid_shapes: Vec<(String, FluidShape)> = Vec::new();
+    let mut slick_box: Option<(Vector, Vector)> = None;
+    if let Some((_, g)) = crate::boom::boom_body(c)? {
+        if let Some((shape, rows, eff)) = crate::boom::slick_shape(c, &g) {
+            if let FluidShape::Box { min, max, .. } = &shape {
+                slick_box = Some((v(*min), v(*max)));
+            }
+            let sl = c.slick.as_ref().expect("slick");
+            if sl.thickness < 2.0 * dp {
+                warnings.push(format!(
+                    "slick.thickness = {} m is thinner than 2 dp = {} m: it is {rows} row(s) of particles, an effective thickness of {} m and a volume of {:.4e} m2 per metre ({:.2} times the set {:.4e} m2)",
+                    sl.thickness,
+                    2.0 * dp,
+                    len(eff),
+                    eff * sl.length,
+                    eff / sl.thickness,
+                    sl.thickness * sl.length
+                ));
+            }
+            fluid_shapes.push(("slick".into(), shape));
+        }
+    }
+    for (si, f) in c.geometry.fluid.iter().enumerate() {
+        fluid_shapes.push((format!("geometry.fluid[{si}]"), f.clone()));
+    }
     let mut shapes = Vec::new();
     let mut fluid_pts: Vec<(Vector, usize)> = Vec::new();
-    for (si, f) in c.geometry.fluid.iter().enumerate() {
+    for (si, (label, f)) in fluid_shapes.iter().enumerate() {
         match f {
             FluidShape::Box {
                 min,
@@ -496,7 +530,7 @@ pub fn build(c: &Case) -> Result<Setup> {
                 let fz = (hi.y - lo.y) / dp;
                 if (fx - fx.round()).abs() > 1e-6 || (fz - fz.round()).abs() > 1e-6 {
                     warnings.push(format!(
-                        "geometry.fluid[{si}]: the box is {fx:.3} x {fz:.3} dp, not a whole number: the lattice leaves a gap at its top or right"
+                        "{label}: the box is {fx:.3} x {fz:.3} dp, not a whole number: the lattice leaves a gap at its top or right"
                     ));
                 }
                 for i in 0..nx {
@@ -549,7 +583,10 @@ pub fn build(c: &Case) -> Result<Setup> {
     let mut dups = 0usize;
     for (p, si) in fluid_pts {
         if fh.near(p, 0.5 * dp).is_some() {
-            dups += 1;
+            // The water rows the slick replaces are expected.
+            let under_slick = slick_box
+                .is_some_and(|(lo, hi)| p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y);
+            dups += usize::from(!under_slick);
             continue;
         }
         fh.insert(p);
@@ -578,7 +615,7 @@ pub fn build(c: &Case) -> Result<Setup> {
     }
     // Bodies: their particles, and the fluid they displace (inside the outline or closer than
     // dp/2 to it) left out.
-    let outlines: Vec<Vec<Vector>> = c.bodies.iter().map(body_outline).collect();
+    let outlines: Vec<Vec<Vector>> = all_bodies.iter().map(body_outline).collect();
     let body_faces: Vec<Surface> = outlines
         .iter()
         .map(|o| Surface::polyline(o, true))
@@ -598,8 +635,8 @@ pub fn build(c: &Case) -> Result<Setup> {
             "{displaced} fluid lattice points inside bodies (or closer than dp/2 to their faces) were left out"
         ));
     }
-    let body_pts: Vec<Vec<Vector>> = c.bodies.iter().map(|b| body_points(b, dp)).collect();
-    for b in &c.bodies {
+    let body_pts: Vec<Vec<Vector>> = all_bodies.iter().map(|b| body_points(b, dp)).collect();
+    for b in &all_bodies {
         if let (Some(lo), Some(hi)) = (b.min, b.max) {
             let n = [(hi[0] - lo[0]) / dp, (hi[1] - lo[1]) / dp];
             if n.iter().any(|k| (k - k.round()).abs() > 1e-6) {
@@ -610,7 +647,7 @@ pub fn build(c: &Case) -> Result<Setup> {
             }
         }
     }
-    for (b, pts) in c.bodies.iter().zip(&body_pts) {
+    for (b, pts) in all_bodies.iter().zip(&body_pts) {
         if pts.is_empty() {
             bail!(
                 "key `bodies.{}`: the body holds no lattice point at dp = {dp} m (smaller than dp?)",
@@ -643,7 +680,8 @@ pub fn build(c: &Case) -> Result<Setup> {
                 .map(|x| x.1)
                 .unwrap_or(0);
             bail!(
-                "key `geometry.fluid[{si}]`: fluid overlaps geometry.wall[{wi}] near ({}, {}) m; fluid must stay at least dp/2 from wall particles (a tank's inside is its min..max box)",
+                "key `{}`: fluid overlaps geometry.wall[{wi}] near ({}, {}) m; fluid must stay at least dp/2 from wall particles (a tank's inside is its min..max box)",
+                fluid_shapes[*si].0,
                 len(p.x),
                 len(p.y)
             );
@@ -674,7 +712,9 @@ pub fn build(c: &Case) -> Result<Setup> {
             .iter()
             .map(|(p, si)| p.y > shapes[*si].surface - 2.0 * h_est)
             .collect();
-        let walls: Vec<Vector> = wall_pts.iter().map(|x| x.0).collect();
+        // Bodies' particles hold the fluid off their faces as walls do (a skirt's sloping part).
+        let mut walls: Vec<Vector> = wall_pts.iter().map(|x| x.0).collect();
+        body_pts.iter().for_each(|b| walls.extend_from_slice(b));
         let mut lo = Vector::splat(f64::INFINITY);
         let mut hi = Vector::splat(f64::NEG_INFINITY);
         for p in pos.iter().chain(walls.iter()) {
@@ -829,7 +869,7 @@ pub fn build(c: &Case) -> Result<Setup> {
     // nearest face, as for walls.
     let mut bodies = Vec::new();
     let mut waves = Vec::new();
-    for (bi, b) in c.bodies.iter().enumerate() {
+    for (bi, b) in all_bodies.iter().enumerate() {
         let pts = &body_pts[bi];
         let mut all = wall_pos.clone();
         all.extend_from_slice(pts);
@@ -873,7 +913,7 @@ pub fn build(c: &Case) -> Result<Setup> {
             ));
         }
     }
-    for b in &c.bodies {
+    for b in &all_bodies {
         if let DofSpec::Waves { ramp_periods, .. } = b.x {
             if ramp_periods < 2.0 {
                 warnings.push(format!(

@@ -1,0 +1,615 @@
+//! Oil booms and the oil slick in front of them: the `[boom]` and `[slick]` sections of a case,
+//! the skirt shapes A-E of the founding paper's Table 1 (and custom skirts of line and arc
+//! segments), and how they become a rigid body and a fluid shape. docs/boom.md explains the
+//! readings of the paper behind the shapes.
+//!
+//! Coordinates: x to the right, z up (m). The boom is towed to the left (-x), toward the oil;
+//! its "front" is the -x side. Skirt angles are measured from the vertical, positive toward
+//! the front.
+
+use crate::case::{Body, Case, DofSpec, FluidShape};
+use anyhow::{bail, Result};
+use serde::{Deserialize, Serialize};
+use sph::bodies::polygon_properties;
+use sph::math::{Real, Vector};
+
+/// A boom: a rectangular float at the water line with a skirt hanging from the middle of its
+/// bottom, one rigid body, towed toward the front at `speed` with its heave free.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Boom {
+    /// Skirt type: "A" (straight), "B", "C" (fold), "D", "E" (turn), or "custom" (`skirt`).
+    #[serde(rename = "type", default = "d_type")]
+    pub kind: String,
+    /// Initial x of the float's centre (m).
+    pub x: f64,
+    /// Still-water level the float sits in (m); default: the top of the water lattice.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waterline: Option<f64>,
+    /// Float width (m).
+    #[serde(default = "d_float")]
+    pub float_width: f64,
+    /// Float height (m).
+    #[serde(default = "d_float")]
+    pub float_height: f64,
+    /// Draft of the float: depth of its bottom below the still-water level (m); the boom's mass
+    /// is what floats it there. Default: half the float height.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub draft: Option<f64>,
+    /// Skirt height, the vertical distance from the float's bottom to the skirt's tip (m).
+    #[serde(default = "d_skirt_height")]
+    pub skirt_height: f64,
+    /// Upper (vertical) skirt height H1 (m); default by type: A 1, B and D 1/2, C and E 2/3 of
+    /// `skirt_height`. The lower skirt has the vertical height H2 = skirt_height - H1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub h1: Option<f64>,
+    /// Angle of the lower skirt's end from the vertical, toward the front (degrees), B-E.
+    #[serde(default = "d_angle")]
+    pub angle: f64,
+    /// Skirt thickness (m); represented by max(2, round(t / dp)) rows of particles dp apart.
+    #[serde(default = "d_thickness")]
+    pub skirt_thickness: f64,
+    /// Custom skirt (`type = "custom"`): segments from the float's bottom downward.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub skirt: Vec<Segment>,
+    /// Tow speed toward the front (m/s).
+    #[serde(default = "d_speed")]
+    pub speed: f64,
+    /// Length of the smooth (1 - cos) start of the tow (s).
+    #[serde(default = "d_ramp")]
+    pub ramp: f64,
+    /// Pitch: "locked" or "free".
+    #[serde(default = "d_locked")]
+    pub pitch: String,
+    /// Heave: "free" or "locked".
+    #[serde(default = "d_free")]
+    pub heave: String,
+}
+
+/// One piece of a custom skirt, traced downward from the float's bottom.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Segment {
+    /// A straight piece of `length` (m) at `angle` from the vertical (degrees, + toward front).
+    Line {
+        /// Length (m).
+        length: f64,
+        /// Angle from the vertical (degrees).
+        angle: f64,
+    },
+    /// A circular arc of `radius` (m), tangent to the piece before it, turning until its
+    /// direction is `angle` from the vertical (degrees, + toward front).
+    Arc {
+        /// Radius (m).
+        radius: f64,
+        /// Direction at the arc's end (degrees from the vertical).
+        angle: f64,
+    },
+}
+
+/// The oil slick: a layer of `thickness` and `length` lying on the water in front of the boom,
+/// its rear edge `gap` in front of the float's front face. The oil is the case's `oil` fluid.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Slick {
+    /// Layer thickness (m); represented by max(1, round(thickness / dp)) rows of particles.
+    #[serde(default = "d_slick_thickness")]
+    pub thickness: f64,
+    /// Length along the tank (m).
+    #[serde(default = "d_slick_length")]
+    pub length: f64,
+    /// Distance from the float's front face to the slick's rear edge (m).
+    #[serde(default)]
+    pub gap: f64,
+    /// Oil particles closer than this many dp belong to one body of oil (retention length).
+    #[serde(default = "d_cluster")]
+    pub cluster_radius: f64,
+    /// Escaped oil fraction (of the oil's mass) that counts as failure.
+    #[serde(default = "d_threshold")]
+    pub failure_threshold: f64,
+}
+
+fn d_type() -> String {
+    "C".into()
+}
+fn d_float() -> f64 {
+    0.30
+}
+fn d_skirt_height() -> f64 {
+    0.75
+}
+fn d_angle() -> f64 {
+    45.0
+}
+fn d_thickness() -> f64 {
+    0.04
+}
+fn d_speed() -> f64 {
+    0.30
+}
+fn d_ramp() -> f64 {
+    1.0
+}
+fn d_locked() -> String {
+    "locked".into()
+}
+fn d_free() -> String {
+    "free".into()
+}
+fn d_slick_thickness() -> f64 {
+    0.01
+}
+fn d_slick_length() -> f64 {
+    2.0
+}
+fn d_cluster() -> f64 {
+    2.0
+}
+fn d_threshold() -> f64 {
+    0.01
+}
+
+/// The skirt types of Table 1.
+pub const SKIRT_TYPES: &[&str] = &["A", "B", "C", "D", "E", "custom"];
+
+impl Boom {
+    /// Upper skirt height H1 (m).
+    pub fn upper_height(&self) -> f64 {
+        self.h1.unwrap_or(match self.kind.as_str() {
+            "B" | "D" => 0.5 * self.skirt_height,
+            "C" | "E" => 2.0 / 3.0 * self.skirt_height,
+            _ => self.skirt_height,
+        })
+    }
+
+    /// The skirt as segments from the float's bottom downward.
+    pub fn segments(&self) -> Vec<Segment> {
+        let h1 = self.upper_height();
+        let h2 = self.skirt_height - h1;
+        let a = self.angle.to_radians();
+        let mut s = vec![Segment::Line {
+            length: h1,
+            angle: 0.0,
+        }];
+        match self.kind.as_str() {
+            "B" | "C" if h2 > 0.0 => s.push(Segment::Line {
+                length: h2 / a.cos(),
+                angle: self.angle,
+            }),
+            "D" | "E" if h2 > 0.0 => s.push(Segment::Arc {
+                radius: h2 / a.sin(),
+                angle: self.angle,
+            }),
+            "custom" => return self.skirt.clone(),
+            _ => {}
+        }
+        s.retain(|g| !matches!(g, Segment::Line { length, .. } if *length <= 0.0));
+        s
+    }
+
+    /// Effective draft (m).
+    pub fn draft(&self) -> f64 {
+        self.draft.unwrap_or(0.5 * self.float_height)
+    }
+}
+
+/// Direction of a skirt piece at `angle` (radians from the vertical, + toward the front = -x).
+fn direction(angle: Real) -> Vector {
+    Vector::new(-angle.sin(), -angle.cos())
+}
+
+/// The skirt's centre line from `top` downward: straight pieces as their end points, arcs as
+/// chords of at most 3 degrees (m).
+pub fn centre_line(segments: &[Segment], top: Vector) -> Vec<Vector> {
+    let mut pts = vec![top];
+    let mut p = top;
+    let mut dir_angle: Real = 0.0;
+    for s in segments {
+        match *s {
+            Segment::Line { length, angle } => {
+                dir_angle = angle.to_radians();
+                p += direction(dir_angle) * length;
+                pts.push(p);
+            }
+            Segment::Arc { radius, angle } => {
+                let end = angle.to_radians();
+                let turn = end - dir_angle;
+                let n = ((turn.abs() / 3f64.to_radians()).ceil() as usize).max(1);
+                let step = turn / n as Real;
+                for k in 0..n {
+                    // A chord of a circle: length 2 R sin(step / 2), at the middle direction.
+                    let mid = dir_angle + (k as Real + 0.5) * step;
+                    p += direction(mid) * (2.0 * radius * (0.5 * step).abs().sin());
+                    pts.push(p);
+                }
+                dir_angle = end;
+            }
+        }
+    }
+    pts
+}
+
+/// The polyline `c` offset by `d` (m) to its left (seen walking from the first point to the
+/// last), with mitred joins.
+pub fn offset_line(c: &[Vector], d: Real) -> Vec<Vector> {
+    let normal = |a: Vector, b: Vector| (b - a).normalize_or_zero().perp();
+    (0..c.len())
+        .map(|i| {
+            let n = if i == 0 {
+                normal(c[0], c[1])
+            } else if i + 1 == c.len() {
+                normal(c[i - 1], c[i])
+            } else {
+                let (n0, n1) = (normal(c[i - 1], c[i]), normal(c[i], c[i + 1]));
+                let m = (n0 + n1).normalize_or_zero();
+                // The mitre: length 1 / cos(half the turn) along the bisector.
+                m / m.dot(n0).max(0.2)
+            };
+            c[i] + n * d
+        })
+        .collect()
+}
+
+/// `n` points spaced evenly by arc length along the polyline `c`, at (j + 1/2) L / n.
+pub fn points_along(c: &[Vector], n: usize) -> Vec<Vector> {
+    let lens: Vec<Real> = c.windows(2).map(|w| (w[1] - w[0]).length()).collect();
+    let total: Real = lens.iter().sum();
+    let mut out = Vec::with_capacity(n);
+    let (mut seg, mut start) = (0usize, 0.0);
+    for j in 0..n {
+        let s = (j as Real + 0.5) * total / n as Real;
+        while seg + 1 < lens.len() && s > start + lens[seg] {
+            start += lens[seg];
+            seg += 1;
+        }
+        let f = ((s - start) / lens[seg].max(1e-300)).clamp(0.0, 1.0);
+        out.push(c[seg] + (c[seg + 1] - c[seg]) * f);
+    }
+    out
+}
+
+/// Length of a polyline (m).
+pub fn polyline_length(c: &[Vector]) -> Real {
+    c.windows(2).map(|w| (w[1] - w[0]).length()).sum()
+}
+
+/// A boom turned into geometry at spacing dp.
+#[derive(Clone, Debug)]
+pub struct BoomGeometry {
+    /// Closed outline, counter-clockwise: the float and the skirt as one polygon (m).
+    pub outline: Vec<Vector>,
+    /// Boundary particle positions (m): the float's lattice, then the skirt's rows.
+    pub particles: Vec<Vector>,
+    /// The skirt's centre line (m).
+    pub centre_line: Vec<Vector>,
+    /// Skirt thickness as represented: rows x dp (m).
+    pub thickness: Real,
+    /// Rows of particles across the skirt.
+    pub rows: usize,
+    /// Still-water level (m).
+    pub waterline: Real,
+    /// Float's front face x and rear face x (m).
+    pub front_x: Real,
+    /// Float's rear face x (m).
+    pub rear_x: Real,
+    /// Float's bottom z (m).
+    pub float_bottom: Real,
+    /// Largest x of the skirt's outline: oil beyond it has passed the skirt (m).
+    pub skirt_rear_x: Real,
+    /// Lowest z of the skirt (m).
+    pub skirt_tip_z: Real,
+    /// Mass per metre that floats the boom at its draft (kg/m): rho_w times the outline's area
+    /// below the water line (Archimedes).
+    pub mass: Real,
+}
+
+/// Clips a polygon to the half plane z <= level (Sutherland-Hodgman).
+fn clip_below(poly: &[Vector], level: Real) -> Vec<Vector> {
+    let mut out = Vec::new();
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        let (ina, inb) = (a.y <= level, b.y <= level);
+        if ina {
+            out.push(a);
+        }
+        if ina != inb {
+            let t = (level - a.y) / (b.y - a.y);
+            out.push(a + (b - a) * t);
+        }
+    }
+    out
+}
+
+/// The still-water level under the boom: the top row of the water lattice (dp/2 above the
+/// highest particle centre) of the fluid box or polygon that spans `x`.
+/// The still-water level under the boom and the origin of that water's lattice (m).
+pub fn lattice_water_level(c: &Case, x: Real) -> Option<(Real, Vector)> {
+    c.geometry
+        .fluid
+        .iter()
+        .filter_map(|f| match f {
+            FluidShape::Box { min, max, .. } if min[0] <= x && x <= max[0] => {
+                let n = ((max[1] - min[1]) / c.dp + 1e-9).floor();
+                Some((min[1] + n * c.dp, Vector::new(min[0], min[1])))
+            }
+            _ => None,
+        })
+        .fold(None, |a: Option<(Real, Vector)>, z| match a {
+            Some(a) if a.0 >= z.0 => Some(a),
+            _ => Some(z),
+        })
+}
+
+/// Builds the boom's outline, particles and mass at spacing `dp`, floating at `waterline` in
+/// water of density `rho_water` (kg/m3).
+pub fn geometry(b: &Boom, dp: Real, waterline: Real, rho_water: Real) -> BoomGeometry {
+    let draft = b.draft();
+    let (w, hf) = (b.float_width, b.float_height);
+    let zb = waterline - draft;
+    let (xl, xr) = (b.x - 0.5 * w, b.x + 0.5 * w);
+    let rows = ((b.skirt_thickness / dp).round() as usize).max(2);
+    let t = rows as Real * dp;
+    let line = centre_line(&b.segments(), Vector::new(b.x, zb));
+    // Walking down the skirt, its left is the rear (+x): offset -t/2 is the front face.
+    let front = offset_line(&line, -0.5 * t);
+    let rear = offset_line(&line, 0.5 * t);
+    let mut outline = vec![Vector::new(xl, zb)];
+    outline.extend(front.iter().copied());
+    outline.extend(rear.iter().rev().copied());
+    outline.extend([
+        Vector::new(xr, zb),
+        Vector::new(xr, zb + hf),
+        Vector::new(xl, zb + hf),
+    ]);
+    // The float: a lattice centred in the rectangle.
+    let mut particles = Vec::new();
+    let (nx, nz) = (
+        ((w / dp).round() as usize).max(1),
+        ((hf / dp).round() as usize).max(1),
+    );
+    let x0 = b.x - 0.5 * nx as Real * dp;
+    let z0 = zb + 0.5 * (hf - nz as Real * dp);
+    for i in 0..nx {
+        for j in 0..nz {
+            particles.push(Vector::new(
+                x0 + (i as Real + 0.5) * dp,
+                z0 + (j as Real + 0.5) * dp,
+            ));
+        }
+    }
+    // The skirt: rows dp apart across the thickness, each spaced about dp along its length.
+    for k in 0..rows {
+        let row = offset_line(&line, -0.5 * t + (k as Real + 0.5) * dp);
+        let n = ((polyline_length(&row) / dp).round() as usize).max(1);
+        particles.extend(points_along(&row, n));
+    }
+    let below = clip_below(&outline, waterline);
+    let (area, _, _) = polygon_properties(&below);
+    let skirt_rear_x = front
+        .iter()
+        .chain(&rear)
+        .map(|p| p.x)
+        .fold(Real::NEG_INFINITY, Real::max);
+    let skirt_tip_z = front
+        .iter()
+        .chain(&rear)
+        .map(|p| p.y)
+        .fold(Real::INFINITY, Real::min);
+    BoomGeometry {
+        outline,
+        particles,
+        centre_line: line,
+        thickness: t,
+        rows,
+        waterline,
+        front_x: xl,
+        rear_x: xr,
+        float_bottom: zb,
+        skirt_rear_x,
+        skirt_tip_z,
+        mass: rho_water * area.abs(),
+    }
+}
+
+/// Name of the boom's body in bodies.csv.
+pub const BOOM_BODY: &str = "boom";
+
+/// Density (kg/m3) of the water the boom floats in: the fluid "water" if the case has it, else
+/// the wall fluid.
+pub fn water_density(c: &Case) -> Real {
+    c.fluids
+        .get("water")
+        .or_else(|| c.fluids.get(&c.physics.wall_fluid))
+        .map_or(1000.0, |f| f.rho0)
+}
+
+/// The boom's still-water level (m): as set, or the top of the water lattice at the float; and
+/// the origin of the water's lattice (m).
+pub fn waterline(c: &Case, b: &Boom) -> Result<(Real, Vector)> {
+    let lattice = lattice_water_level(c, b.x);
+    let origin = lattice.map_or(Vector::ZERO, |l| l.1);
+    match b.waterline.map(|z| (z, origin)).or(lattice) {
+        Some(z) => Ok(z),
+        None => bail!(
+            "key `boom.waterline`: no fluid box spans the float at x = {} m; set boom.waterline (m)",
+            b.x
+        ),
+    }
+}
+
+/// The case's boom as a rigid body (mass from the draft, towed, heave free) with its particles,
+/// and its geometry; None for a case without a boom.
+pub fn boom_body(c: &Case) -> Result<Option<(Body, BoomGeometry)>> {
+    let Some(b) = &c.boom else {
+        return Ok(None);
+    };
+    let (level, _) = waterline(c, b)?;
+    let g = geometry(b, c.dp, level, water_density(c));
+    let (_, centroid, _) = polygon_properties(&g.outline);
+    let body = Body {
+        name: BOOM_BODY.into(),
+        shape: "polygon".into(),
+        min: None,
+        max: None,
+        points: Some(g.outline.iter().map(|p| [p.x, p.y]).collect()),
+        thickness: 0.0,
+        layers: 0,
+        density: 0.0,
+        mass: g.mass,
+        inertia: 0.0,
+        center: Some([centroid.x, centroid.y]),
+        x: DofSpec::Tow {
+            speed: -b.speed,
+            ramp: b.ramp,
+        },
+        z: if b.heave == "locked" {
+            DofSpec::Locked
+        } else {
+            DofSpec::Free
+        },
+        rotation: if b.pitch == "free" {
+            DofSpec::Free
+        } else {
+            DofSpec::Locked
+        },
+        particles: Some(g.particles.clone()),
+    };
+    Ok(Some((body, g)))
+}
+
+/// The slick as a fluid box, and what represents it: (shape, rows, effective thickness m).
+/// Its rows replace the top rows of water under it (round(rows rho_oil / rho_water) of them),
+/// so that the oil floats near its hydrostatic level.
+pub fn slick_shape(c: &Case, g: &BoomGeometry) -> Option<(FluidShape, usize, Real)> {
+    let s = c.slick.as_ref()?;
+    let dp = c.dp;
+    let rho_o = c.fluids.get(&c.oil).map_or(900.0, |f| f.rho0);
+    let rows = ((s.thickness / dp).round() as usize).max(1);
+    let sunk = ((rows as Real * rho_o / water_density(c)).round() as usize).max(1);
+    let top = g.waterline - sunk as Real * dp + rows as Real * dp;
+    // The rear edge on the water lattice, which starts at a whole number of dp.
+    let x1 = ((g.front_x - s.gap) / dp).floor() * dp;
+    let n = ((s.length / dp).round()).max(1.0);
+    let x0 = x1 - n * dp;
+    Some((
+        FluidShape::Box {
+            min: [x0, g.waterline - sunk as Real * dp],
+            max: [x1, top],
+            fluid: c.oil.clone(),
+            surface: Some(top),
+        },
+        rows,
+        rows as Real * dp,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn boom(kind: &str) -> Boom {
+        toml::from_str(&format!("type = \"{kind}\"\nx = 5.0\n")).unwrap()
+    }
+
+    /// Every type's skirt has the same vertical height, 0.75 m; B-E end at 45 degrees, reaching
+    /// forward by H2 tan(45) (fold) or R (1 - cos 45) with R = H2 / sin 45 (turn).
+    #[test]
+    fn skirts_have_the_same_height_and_the_stated_reach() {
+        for (k, h2, reach) in [
+            ("A", 0.0, 0.0),
+            ("B", 0.375, 0.375),
+            ("C", 0.25, 0.25),
+            (
+                "D",
+                0.375,
+                0.375 / 45f64.to_radians().sin() * (1.0 - 45f64.to_radians().cos()),
+            ),
+            (
+                "E",
+                0.25,
+                0.25 / 45f64.to_radians().sin() * (1.0 - 45f64.to_radians().cos()),
+            ),
+        ] {
+            let b = boom(k);
+            assert!(
+                (b.skirt_height - b.upper_height() - h2).abs() < 1e-12,
+                "{k}"
+            );
+            let line = centre_line(&b.segments(), Vector::new(5.0, 2.0));
+            let tip = *line.last().unwrap();
+            assert!(
+                (tip.y - (2.0 - 0.75)).abs() < 1e-12,
+                "{k}: tip at {}",
+                tip.y
+            );
+            assert!(
+                (5.0 - tip.x - reach).abs() < 1e-12,
+                "{k}: reach {}",
+                5.0 - tip.x
+            );
+            if k != "A" {
+                // The last piece points 45 degrees forward (an arc's last chord half a chord's
+                // turn, 1.5 degrees, short of it).
+                let n = line.len();
+                let d = (line[n - 1] - line[n - 2]).normalize();
+                let a = (-d.x).atan2(-d.y).to_degrees();
+                let tol = if k == "B" || k == "C" {
+                    1e-9
+                } else {
+                    1.5 + 1e-9
+                };
+                assert!((a - 45.0).abs() <= tol, "{k}: end direction {a} degrees");
+            }
+        }
+    }
+
+    /// The arc is tangent to the vertical at its top: its first chord is 1.5 degrees off.
+    #[test]
+    fn turn_is_tangent_to_the_vertical() {
+        let line = centre_line(&boom("D").segments(), Vector::ZERO);
+        let i = line.iter().position(|p| p.y < -0.375 - 1e-9).unwrap();
+        let d = (line[i] - line[i - 1]).normalize();
+        assert!((d.x.atan2(-d.y).abs() - 1.5f64.to_radians()).abs() < 1e-9);
+    }
+
+    /// The boom's mass floats it at its draft: rho_w times the area under the water line, here
+    /// the float's 0.3 x 0.15 plus the skirt's thickness times its length, 0.75 (A).
+    #[test]
+    fn mass_is_the_displaced_water() {
+        let g = geometry(&boom("A"), 0.02, 2.24, 1000.0);
+        assert_eq!(g.rows, 2);
+        let expect = 1000.0 * (0.3 * 0.15 + 0.04 * 0.75);
+        assert!((g.mass - expect).abs() < 1e-9 * expect, "{}", g.mass);
+        // Fold: the lower skirt is 0.375 / cos 45 long; the mitre keeps the area t x length.
+        let g = geometry(&boom("B"), 0.02, 2.24, 1000.0);
+        let expect = 1000.0 * (0.3 * 0.15 + 0.04 * (0.375 + 0.375 * 2f64.sqrt()));
+        assert!((g.mass - expect).abs() < 1e-9 * expect, "{}", g.mass);
+    }
+
+    /// Particles: none closer than 0.7 dp to another, the skirt's rows dp/2 inside its faces,
+    /// and every particle inside the outline.
+    #[test]
+    fn particles_are_spaced_and_inside() {
+        for k in ["A", "B", "C", "D", "E"] {
+            let dp = 0.02;
+            let g = geometry(&boom(k), dp, 2.24, 1000.0);
+            let poly: Vec<[f64; 2]> = g.outline.iter().map(|p| [p.x, p.y]).collect();
+            for (i, a) in g.particles.iter().enumerate() {
+                assert!(crate::setup::inside_polygon(*a, &poly), "{k}: {a} outside");
+                for b in &g.particles[i + 1..] {
+                    assert!((*a - *b).length() > 0.7 * dp, "{k}: {a} and {b} overlap");
+                }
+            }
+            let face = sph::boundary::normals::Surface::polyline(&g.outline, true);
+            for a in &g.particles {
+                if a.y < g.float_bottom - dp {
+                    let d = face.nearest(*a).unwrap().1;
+                    assert!(
+                        (d - 0.5 * dp).abs() < 0.05 * dp,
+                        "{k}: skirt particle {d} from face"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,337 @@
+//! Oil-containment metrics on a set of oil particles and a boom: the body of oil held against
+//! the boom (clustered by neighbour connectivity), its retention length and thickness, and the
+//! oil that has escaped past the skirt. Pure functions of positions, so that they can be tested
+//! on particle sets with a known answer.
+
+use crate::math::{Real, Vector};
+use std::collections::HashMap;
+
+/// Labels of the connected groups of `pos`: two points closer than `radius` (m) share a label.
+/// Labels are 0..number of groups, in order of each group's first point.
+pub fn clusters(pos: &[Vector], radius: Real) -> Vec<u32> {
+    let n = pos.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
+        }
+        i
+    }
+    let cell = |p: Vector| ((p.x / radius).floor() as i64, (p.y / radius).floor() as i64);
+    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+    for (i, p) in pos.iter().enumerate() {
+        grid.entry(cell(*p)).or_default().push(i);
+    }
+    let r2 = radius * radius;
+    for (i, p) in pos.iter().enumerate() {
+        let (cx, cz) = cell(*p);
+        for dx in -1..=1 {
+            for dz in -1..=1 {
+                let Some(list) = grid.get(&(cx + dx, cz + dz)) else {
+                    continue;
+                };
+                for &j in list {
+                    if j > i && (pos[j] - *p).length_squared() < r2 {
+                        let (a, b) = (find(&mut parent, i), find(&mut parent, j));
+                        if a != b {
+                            parent[a.max(b)] = a.min(b);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut label = vec![u32::MAX; n];
+    let mut next = 0u32;
+    (0..n)
+        .map(|i| {
+            let r = find(&mut parent, i);
+            if label[r] == u32::MAX {
+                label[r] = next;
+                next += 1;
+            }
+            label[r]
+        })
+        .collect()
+}
+
+/// Where the boom is now.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoomFrame<'a> {
+    /// The boom's particles (m).
+    pub particles: &'a [Vector],
+    /// x of the float's front face, at the water line (m).
+    pub front_x: Real,
+    /// x beyond which oil has passed the skirt: the largest x of the skirt's outline (m).
+    pub skirt_rear_x: Real,
+    /// z of the float's bottom (m): oil below it is being drawn down.
+    pub float_bottom: Real,
+}
+
+/// One oil particle: position (m), mass (kg/m) and volume m / rho (m2 per metre).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OilParticle {
+    /// Position (m).
+    pub pos: Vector,
+    /// Mass (kg per metre of depth).
+    pub mass: Real,
+    /// Volume m / rho (m2 per metre of depth).
+    pub volume: Real,
+}
+
+/// The containment metrics at one instant.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OilMetrics {
+    /// All oil (kg/m).
+    pub total_mass: Real,
+    /// Oil in the body held against the boom (kg/m).
+    pub retained_mass: Real,
+    /// From the float's front face to the retained body's far edge (m); 0 when no oil touches
+    /// the boom.
+    pub retention_length: Real,
+    /// x of the retained body's far edge: its farthest particle's centre less dp/2 (m).
+    pub far_edge_x: Option<Real>,
+    /// Largest thickness of the retained body, volume per unit length over a bin (m).
+    pub max_thickness: Real,
+    /// Centre of the bin of the largest thickness (m).
+    pub max_thickness_x: Option<Real>,
+    /// Oil past the skirt (kg/m).
+    pub escaped_mass: Real,
+    /// escaped_mass / total_mass.
+    pub escaped_fraction: Real,
+    /// Oil, not yet escaped, below the float's bottom within `radius` of the skirt: running
+    /// down the skirt's face (kg/m).
+    pub on_skirt_mass: Real,
+    /// Oil, not yet escaped, below the float's bottom and away from the skirt: shed from the
+    /// slick (kg/m).
+    pub shed_mass: Real,
+    /// Number of separate bodies of oil (droplets included).
+    pub bodies: usize,
+}
+
+/// Thickness profile: volume per unit length of `oil` in bins of width `bin` (m), as (bin
+/// centre x, thickness) for every bin that holds oil, in increasing x.
+pub fn thickness_profile(oil: &[OilParticle], bin: Real) -> Vec<(Real, Real)> {
+    let mut bins: std::collections::BTreeMap<i64, Real> = Default::default();
+    for o in oil {
+        *bins.entry((o.pos.x / bin).floor() as i64).or_default() += o.volume;
+    }
+    bins.into_iter()
+        .map(|(k, v)| ((k as Real + 0.5) * bin, v / bin))
+        .collect()
+}
+
+/// Measures the oil against the boom. `radius` (m) joins oil particles into bodies and decides
+/// which body touches the boom; `bin` (m) is the width of the thickness bins; `dp` (m) is the
+/// particle spacing (a particle's centre lies dp/2 inside the oil's edge).
+pub fn measure(
+    oil: &[OilParticle],
+    boom: &BoomFrame,
+    dp: Real,
+    radius: Real,
+    bin: Real,
+) -> OilMetrics {
+    let mut m = OilMetrics {
+        total_mass: oil.iter().map(|o| o.mass).sum(),
+        ..Default::default()
+    };
+    let escaped = |o: &OilParticle| o.pos.x > boom.skirt_rear_x;
+    m.escaped_mass = oil.iter().filter(|o| escaped(o)).map(|o| o.mass).sum();
+    m.escaped_fraction = if m.total_mass > 0.0 {
+        m.escaped_mass / m.total_mass
+    } else {
+        0.0
+    };
+    let front: Vec<OilParticle> = oil.iter().filter(|o| !escaped(o)).copied().collect();
+    let pos: Vec<Vector> = front.iter().map(|o| o.pos).collect();
+    let labels = clusters(&pos, radius);
+    m.bodies = clusters(&oil.iter().map(|o| o.pos).collect::<Vec<_>>(), radius)
+        .iter()
+        .max()
+        .map_or(0, |l| *l as usize + 1);
+    // Boom particles in a hash, for "within radius of the boom" and "of the skirt".
+    let cell = |p: Vector| ((p.x / radius).floor() as i64, (p.y / radius).floor() as i64);
+    let mut grid: HashMap<(i64, i64), Vec<Vector>> = HashMap::new();
+    for b in boom.particles {
+        grid.entry(cell(*b)).or_default().push(*b);
+    }
+    let near = |p: Vector, skirt_only: bool| {
+        let (cx, cz) = cell(p);
+        (-1..=1).any(|dx| {
+            (-1..=1).any(|dz| {
+                grid.get(&(cx + dx, cz + dz)).is_some_and(|l| {
+                    l.iter().any(|b| {
+                        (!skirt_only || b.y < boom.float_bottom)
+                            && (*b - p).length_squared() < radius * radius
+                    })
+                })
+            })
+        })
+    };
+    let mut touching = std::collections::BTreeSet::new();
+    for (k, o) in front.iter().enumerate() {
+        if near(o.pos, false) {
+            touching.insert(labels[k]);
+        }
+        if o.pos.y < boom.float_bottom {
+            if near(o.pos, true) {
+                m.on_skirt_mass += o.mass;
+            } else {
+                m.shed_mass += o.mass;
+            }
+        }
+    }
+    let held: Vec<OilParticle> = front
+        .iter()
+        .zip(&labels)
+        .filter(|(_, l)| touching.contains(l))
+        .map(|(o, _)| *o)
+        .collect();
+    if !held.is_empty() {
+        m.retained_mass = held.iter().map(|o| o.mass).sum();
+        let far = held.iter().map(|o| o.pos.x).fold(Real::INFINITY, Real::min) - 0.5 * dp;
+        m.far_edge_x = Some(far);
+        m.retention_length = (boom.front_x - far).max(0.0);
+        if let Some((x, t)) =
+            thickness_profile(&held, bin)
+                .into_iter()
+                .fold(None, |a: Option<(Real, Real)>, b| match a {
+                    Some(a) if a.1 >= b.1 => Some(a),
+                    _ => Some(b),
+                })
+        {
+            m.max_thickness = t;
+            m.max_thickness_x = Some(x);
+        }
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DP: Real = 0.02;
+
+    /// A vertical boom face at x = 5 (float bottom at z = 1.85, skirt down to 1.1) of particles
+    /// dp apart, one column.
+    fn boom_particles() -> Vec<Vector> {
+        (0..55)
+            .map(|j| Vector::new(5.0 + 0.5 * DP, 2.15 - (j as Real + 0.5) * DP))
+            .collect()
+    }
+
+    fn frame(p: &[Vector]) -> BoomFrame<'_> {
+        BoomFrame {
+            particles: p,
+            front_x: 5.0,
+            skirt_rear_x: 5.0 + DP,
+            float_bottom: 1.85,
+        }
+    }
+
+    /// A slick of `n` x `rows` particles whose rear edge touches the boom's face.
+    fn slick(n: usize, rows: usize) -> Vec<OilParticle> {
+        let mut v = Vec::new();
+        for i in 0..n {
+            for j in 0..rows {
+                v.push(OilParticle {
+                    pos: Vector::new(5.0 - (i as Real + 0.5) * DP, 2.0 + (j as Real + 0.5) * DP),
+                    mass: 950.0 * DP * DP,
+                    volume: DP * DP,
+                });
+            }
+        }
+        v
+    }
+
+    /// A slick of 40 particles against the boom is 40 dp = 0.8 m long, two rows thick.
+    #[test]
+    fn retention_length_of_a_known_slick() {
+        let b = boom_particles();
+        let m = measure(&slick(40, 2), &frame(&b), DP, 2.0 * DP, 2.0 * DP);
+        assert!(
+            (m.retention_length - 0.8).abs() < 1e-12,
+            "{}",
+            m.retention_length
+        );
+        assert!(
+            (m.max_thickness - 2.0 * DP).abs() < 1e-12,
+            "{}",
+            m.max_thickness
+        );
+        assert_eq!(m.escaped_fraction, 0.0);
+        assert_eq!(m.bodies, 1);
+        assert!((m.retained_mass - m.total_mass).abs() < 1e-12);
+    }
+
+    /// A droplet 10 dp beyond the slick's far edge does not count; neither does a slick that
+    /// floats 5 dp away from the boom (nothing touches it: retention length 0).
+    #[test]
+    fn droplets_and_detached_slicks_do_not_count() {
+        let b = boom_particles();
+        let mut oil = slick(40, 1);
+        oil.push(OilParticle {
+            pos: Vector::new(5.0 - 50.5 * DP, 2.01),
+            mass: 1.0,
+            volume: DP * DP,
+        });
+        let m = measure(&oil, &frame(&b), DP, 2.0 * DP, 2.0 * DP);
+        assert!((m.retention_length - 0.8).abs() < 1e-12);
+        assert_eq!(m.bodies, 2);
+        let away: Vec<OilParticle> = slick(40, 1)
+            .into_iter()
+            .map(|mut o| {
+                o.pos.x -= 5.0 * DP;
+                o
+            })
+            .collect();
+        let m = measure(&away, &frame(&b), DP, 2.0 * DP, 2.0 * DP);
+        assert_eq!(m.retention_length, 0.0);
+        assert_eq!(m.far_edge_x, None);
+    }
+
+    /// Oil behind the skirt is escaped: 10 of 40 particles give 25%; those below the float's
+    /// bottom next to the skirt count as running down it, those away from it as shed.
+    #[test]
+    fn oil_behind_the_boom_is_escaped() {
+        let b = boom_particles();
+        let mut oil = slick(30, 1);
+        for i in 0..10 {
+            oil.push(OilParticle {
+                pos: Vector::new(5.1 + i as Real * DP, 2.01),
+                mass: 950.0 * DP * DP,
+                volume: DP * DP,
+            });
+        }
+        let m = measure(&oil, &frame(&b), DP, 2.0 * DP, 2.0 * DP);
+        assert!((m.escaped_fraction - 0.25).abs() < 1e-12);
+        assert!((m.retention_length - 0.6).abs() < 1e-12);
+        let drop = |x: Real, z: Real| OilParticle {
+            pos: Vector::new(x, z),
+            mass: 2.0,
+            volume: DP * DP,
+        };
+        let m = measure(
+            &[drop(5.0 - 0.5 * DP, 1.5), drop(4.5, 1.5)],
+            &frame(&b),
+            DP,
+            2.0 * DP,
+            2.0 * DP,
+        );
+        assert_eq!((m.on_skirt_mass, m.shed_mass), (2.0, 2.0));
+    }
+
+    /// Clusters: two rows 1.5 dp apart join at radius 2 dp and split at radius 1 dp.
+    #[test]
+    fn cluster_labels() {
+        let p = [
+            Vector::new(0.0, 0.0),
+            Vector::new(0.03, 0.0),
+            Vector::new(1.0, 0.0),
+        ];
+        assert_eq!(clusters(&p, 2.0 * DP), vec![0, 0, 1]);
+        assert_eq!(clusters(&p, DP), vec![0, 1, 2]);
+    }
+}
