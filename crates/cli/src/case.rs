@@ -108,7 +108,7 @@ pub struct Case {
     /// The oil slick in front of the boom.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub slick: Option<crate::boom::Slick>,
-    /// The oil of the slick: a fluid under [fluids] or a library fluid (light-oil, heavy-oil).
+    /// The oil of the slick: a fluid under `[fluids]` or a library fluid (light-oil, heavy-oil).
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub oil: String,
     /// Probes written to gauges.csv.

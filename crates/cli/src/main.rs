@@ -69,6 +69,53 @@ enum Cmd {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
+    /// Run a matrix of boom runs (a built-in sweep: paper-table3, paper-failure; or a sweep
+    /// file) and write results.csv and table.md beside the reference values. Resumable: run it
+    /// again to finish what was interrupted.
+    Sweep {
+        /// Built-in sweep name or path to a sweep file.
+        sweep: String,
+        /// Output folder (default runs/sweep-<name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a setting of every run (repeatable), e.g. --set dp=0.04.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Runs at a time (each gets threads / jobs worker threads).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Worker threads in all (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Only write results.csv and table.md from the runs already there.
+        #[arg(long)]
+        existing: bool,
+    },
+    /// Draw a run: PNG frames and an animated GIF (water, oil, boom, walls; the time on each).
+    Render {
+        /// Run folder.
+        run: PathBuf,
+        /// `tank` (everything) or `boom` (a window that follows the boom).
+        #[arg(long, default_value = "tank")]
+        window: String,
+        /// Image width in pixels.
+        #[arg(long, default_value_t = 1200)]
+        width: u32,
+        /// Draw every n-th output frame.
+        #[arg(long, default_value_t = 1)]
+        every: usize,
+        /// Output folder (default RUN/render-<window>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// PNG frames only, no GIF.
+        #[arg(long)]
+        no_gif: bool,
+    },
+    /// Plots of a run's metrics over time and a short Markdown summary (RUN/report.md).
+    Report {
+        /// Run folder.
+        run: PathBuf,
+    },
     /// Run a validation case and compare it with its reference (dam-break, still-water, poiseuille,
     /// corner, channel, oil-layer, lock-exchange);
     /// exits with code 2 when the comparison is outside its tolerance.
@@ -196,6 +243,60 @@ fn real_main(cli: Cli) -> Result<()> {
                 out.display()
             );
         }
+        Cmd::Sweep {
+            sweep,
+            out,
+            sets,
+            jobs,
+            threads,
+            existing,
+        } => {
+            let s = boomsph::sweep::load(&sweep)?;
+            let out =
+                out.unwrap_or_else(|| PathBuf::from("runs").join(format!("sweep-{}", s.name)));
+            let threads = threads
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            if jobs == 0 || jobs > 256 {
+                anyhow::bail!("--jobs {jobs}: allowed 1 to 256");
+            }
+            let opts = boomsph::sweep::SweepOptions {
+                out: out.clone(),
+                sets,
+                jobs,
+                threads,
+                interrupt: Some(interrupt_flag()),
+            };
+            let table = if existing {
+                boomsph::sweep::summarize_existing(&s, &opts)?
+            } else {
+                boomsph::sweep::sweep(&s, &opts)?
+            };
+            print!("{table}");
+            println!("results in {}/results.csv and table.md", out.display());
+        }
+        Cmd::Render {
+            run,
+            window,
+            width,
+            every,
+            out,
+            no_gif,
+        } => {
+            let opts = boomsph::render::RenderOptions {
+                window,
+                width,
+                every,
+                out,
+                gif: !no_gif,
+            };
+            let dir = boomsph::render::render(&run, &opts)?;
+            println!("frames in {}", dir.display());
+        }
+        Cmd::Report { run } => {
+            let md = boomsph::report::report(&run)?;
+            print!("{md}");
+            println!("written to {}", run.join("report.md").display());
+        }
         Cmd::Show { case, sets } => {
             let c = load(&case, &sets)?;
             println!(
@@ -286,6 +387,32 @@ fn real_main(cli: Cli) -> Result<()> {
                     dof(&b.dofs[1]),
                     dof(&b.dofs[2])
                 );
+            }
+            if let (Some(b), Some((_, g))) = (&c.boom, boomsph::boom::boom_body(&c)?) {
+                println!(
+                    "boom type {}: float {} x {} m at draft {} m, skirt {} m high (H1 = {} m, H2 = {} m{}), {} rows of particles = {} m thick; towed at {} m/s toward -x after a {} s ramp, heave {}, pitch {}",
+                    b.kind,
+                    g4(b.float_width),
+                    g4(b.float_height),
+                    g4(b.draft()),
+                    g4(b.skirt_height),
+                    g4(b.upper_height()),
+                    g4(b.skirt_height - b.upper_height()),
+                    if matches!(b.kind.as_str(), "B" | "C" | "D" | "E") {
+                        format!(", {} degrees", g4(b.angle))
+                    } else {
+                        String::new()
+                    },
+                    g.rows,
+                    g4(g.thickness),
+                    g4(b.speed),
+                    g4(b.ramp),
+                    b.heave,
+                    b.pitch
+                );
+                if c.name == "boom" {
+                    println!("the paper's tank at dp = 0.02 m had 126,308 fluid and 2,136 boundary particles (its geometry is not fully given: docs/boom.md)");
+                }
             }
             for (name, w) in &s.waves {
                 println!(

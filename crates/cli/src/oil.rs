@@ -165,14 +165,14 @@ pub fn summarize(csv: &str, threshold: Real, particle_mass: Real) -> Value {
     });
     let failure = fail.map(|k| {
         // How it escaped: oil running down the skirt's face or shed from the slick, summed over
-        // the ten output steps before failure.
+        // the ten output steps before failure; with neither, it went over the float.
         let w = &rows[k.saturating_sub(10)..=k];
         let (a, b) = (
             w.iter().map(|r| r[onsk]).sum::<f64>(),
             w.iter().map(|r| r[shed]).sum::<f64>(),
         );
         let mode = if a == 0.0 && b == 0.0 {
-            "unclear (no oil seen below the float's bottom before it escaped)"
+            "over the float (no oil was below the float's bottom before it escaped)"
         } else if a >= b {
             "down the skirt's face"
         } else {

@@ -27,7 +27,7 @@ const COLOURS: [RGBColor; 6] = [
 ];
 
 /// Registers a system TrueType font for text (Debian's fonts-dejavu-core); false if none is found.
-fn font_available() -> bool {
+pub(crate) fn font_available() -> bool {
     static FONT: OnceLock<bool> = OnceLock::new();
     *FONT.get_or_init(|| {
         let candidates = [

@@ -254,3 +254,53 @@ fn unstable_run_stops_with_step_and_time_and_keeps_output() {
             .unwrap();
     assert_eq!(s["status"], "failed");
 }
+
+/// Boom, slick and sweep settings: the key, the value and what is allowed.
+#[test]
+fn bad_boom_settings_are_rejected_with_clear_messages() {
+    let dir = common::run_dir("errors_boom");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (code, out) = boomsph(&["check", "boom-short", "--set", "boom.type=F"], &dir);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        out.contains("boom.type") && out.contains("\"custom\""),
+        "{out}"
+    );
+    let (code, out) = boomsph(&["check", "boom-short", "--set", "boom.type=custom"], &dir);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        out.contains("boom.skirt") && out.contains("segments"),
+        "{out}"
+    );
+    let (code, out) = boomsph(&["check", "boom-short", "--set", "oil=water"], &dir);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        out.contains("key `oil`") && out.contains("not water"),
+        "{out}"
+    );
+    let (code, out) = boomsph(&["check", "boom-short", "--set", "boom.angle=95"], &dir);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("boom.angle") && out.contains("95"), "{out}");
+    let (code, out) = boomsph(
+        &[
+            "check",
+            "boom-short",
+            "--set",
+            "boom.skirt=[{ kind = \"line\", length = 0.5 }]",
+        ],
+        &dir,
+    );
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("boom.skirt") && out.contains("angle"), "{out}");
+    // A slick without a boom.
+    let text = format!("{GOOD}oil = \"heavy-oil\"\n[slick]\nthickness = 0.01\n");
+    let text = text.replacen("dp = 0.05\n", "dp = 0.05\noil = \"heavy-oil\"\n", 1);
+    let text = text.replacen("oil = \"heavy-oil\"\n[slick]", "[slick]", 1);
+    check_case(&dir, &text, &[], &["key `slick`", "[boom]"]);
+    let (code, out) = boomsph(&["sweep", "no-such-sweep"], &dir);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("paper-table3"), "{out}");
+    let (code, out) = boomsph(&["render", "no-such-run"], &dir);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("no-such-run"), "{out}");
+}

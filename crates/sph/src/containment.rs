@@ -137,7 +137,13 @@ pub fn measure(
         ..Default::default()
     };
     let escaped = |o: &OilParticle| o.pos.x > boom.skirt_rear_x;
-    m.escaped_mass = oil.iter().filter(|o| escaped(o)).map(|o| o.mass).sum();
+    // (+ 0.0: a sum of nothing is -0.0.)
+    m.escaped_mass = oil
+        .iter()
+        .filter(|o| escaped(o))
+        .map(|o| o.mass)
+        .sum::<Real>()
+        + 0.0;
     m.escaped_fraction = if m.total_mass > 0.0 {
         m.escaped_mass / m.total_mass
     } else {

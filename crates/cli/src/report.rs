@@ -1,0 +1,264 @@
+//! `boomsph report`: plots of a boom run's metrics over time (retention length, escaped oil,
+//! heave, tow force) and a short Markdown summary, from its oil.csv, bodies.csv and summary.json.
+
+use crate::plot::{line_plot, Series};
+use anyhow::{bail, Context, Result};
+use serde_json::Value;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// A CSV file as named columns of numbers.
+struct Table {
+    head: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Table {
+    fn read(path: &Path) -> Result<Table> {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        let mut lines = text.lines();
+        let head = lines
+            .next()
+            .unwrap_or_default()
+            .split(',')
+            .map(str::to_string)
+            .collect();
+        let rows = lines
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| {
+                l.split(',')
+                    .map(|x| x.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect();
+        Ok(Table { head, rows })
+    }
+    fn col(&self, name: &str) -> Option<Vec<f64>> {
+        let k = self.head.iter().position(|h| h == name)?;
+        Some(self.rows.iter().map(|r| r[k]).collect())
+    }
+    fn series(
+        &self,
+        x: &str,
+        y: &str,
+        label: &str,
+        colour: usize,
+        scale: f64,
+        offset: f64,
+    ) -> Option<Series> {
+        let (xs, ys) = (self.col(x)?, self.col(y)?);
+        Some(Series {
+            label: label.into(),
+            points: xs
+                .into_iter()
+                .zip(ys)
+                .filter(|(a, b)| a.is_finite() && b.is_finite())
+                .map(|(a, b)| (a, (b - offset) * scale))
+                .collect(),
+            line: true,
+            colour,
+        })
+    }
+}
+
+/// Writes RUN/report/*.png and RUN/report.md; returns the Markdown.
+pub fn report(run: &Path) -> Result<String> {
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(run.join("summary.json")).with_context(|| {
+            format!(
+                "cannot read {}/summary.json (is it a run folder?)",
+                run.display()
+            )
+        })?,
+    )?;
+    let case = crate::case::load_run_case(run)?;
+    let dir: PathBuf = run.join("report");
+    std::fs::create_dir_all(&dir)?;
+    let mut md = format!("# Run `{}`: {}\n\n", case.name, case.description);
+    let _ = writeln!(
+        md,
+        "Status: {}; physical time {:.2} s; dp = {} m; {} fluid particles; wall time {:.0} s on {} threads.\n",
+        summary["status"].as_str().unwrap_or("?"),
+        summary["time_physical_s"].as_f64().unwrap_or(0.0),
+        case.dp,
+        summary["particles"]["fluid"],
+        summary["wall_time_s"].as_f64().unwrap_or(0.0),
+        summary["threads"]
+    );
+    if let Some(b) = &case.boom {
+        let _ = writeln!(
+            md,
+            "Boom type {}, towed at {} m/s; oil `{}`; float {} x {} m at draft {} m; skirt {} m (H1 = {:.3} m).\n",
+            b.kind,
+            b.speed,
+            case.oil,
+            b.float_width,
+            b.float_height,
+            b.draft(),
+            b.skirt_height,
+            b.upper_height()
+        );
+    }
+    let oil_csv = run.join("oil.csv");
+    let mut figures = Vec::new();
+    if oil_csv.exists() {
+        let t = Table::read(&oil_csv)?;
+        let mut plot = |file: &str, title: &str, ylabel: &str, s: Vec<Series>| -> Result<()> {
+            line_plot(&dir.join(file), title, "time (s)", ylabel, &s, true)?;
+            figures.push((title.to_string(), file.to_string()));
+            Ok(())
+        };
+        if let Some(s) = t.series(
+            "time_s",
+            "retention_length_m",
+            "retention length",
+            0,
+            1.0,
+            0.0,
+        ) {
+            plot(
+                "retention_length.png",
+                "Retention length",
+                "length (m)",
+                vec![s],
+            )?;
+        }
+        if let Some(s) = t.series(
+            "time_s",
+            "max_thickness_m",
+            "largest thickness",
+            3,
+            1.0,
+            0.0,
+        ) {
+            plot(
+                "thickness.png",
+                "Largest slick thickness (headwave)",
+                "thickness (m)",
+                vec![s],
+            )?;
+        }
+        let mut esc = Vec::new();
+        for (k, (c, l)) in [
+            ("escaped_fraction", "escaped past the skirt"),
+            ("on_skirt_fraction", "below the float, on the skirt"),
+            ("shed_fraction", "below the float, shed"),
+        ]
+        .iter()
+        .enumerate()
+        {
+            if let Some(s) = t.series("time_s", c, l, k, 100.0, 0.0) {
+                esc.push(s);
+            }
+        }
+        plot(
+            "escaped.png",
+            "Oil escaped and drawn down",
+            "% of the oil's mass",
+            esc,
+        )?;
+        let o = &summary["metrics"]["oil"];
+        let _ = writeln!(md, "## Containment\n");
+        let _ =
+            writeln!(
+            md,
+            "- retention length at the end: {:.3} m (mean over the last 10% of the run: {:.3} m)",
+            o["retention_length_m"].as_f64().unwrap_or(f64::NAN),
+            o["retention_length_late_mean_m"].as_f64().unwrap_or(f64::NAN)
+        );
+        let _ = writeln!(
+            md,
+            "- largest slick thickness: {:.3} m",
+            o["max_thickness_m"].as_f64().unwrap_or(f64::NAN)
+        );
+        let _ = writeln!(
+            md,
+            "- oil escaped at the end: {:.2}% of its mass",
+            100.0 * o["escaped_fraction"].as_f64().unwrap_or(f64::NAN)
+        );
+        match o["failure"].as_object() {
+            Some(f) => {
+                let _ = writeln!(
+                    md,
+                    "- failure (escaped oil over {}% and at least one particle) at output step {} (t = {:.1} s), the oil going {}",
+                    100.0 * o["failure_threshold"].as_f64().unwrap_or(0.0),
+                    f["step"],
+                    f["time_s"].as_f64().unwrap_or(f64::NAN),
+                    f["mode"].as_str().unwrap_or("?")
+                );
+            }
+            None => {
+                let _ = writeln!(md, "- no failure during the run");
+            }
+        }
+        md.push('\n');
+    }
+    let bodies_csv = run.join("bodies.csv");
+    if bodies_csv.exists() && case.boom.is_some() {
+        let t = Table::read(&bodies_csv)?;
+        let z0 = t
+            .col("boom.z_m")
+            .and_then(|z| z.first().copied())
+            .unwrap_or(0.0);
+        if let Some(s) = t.series("time_s", "boom.z_m", "heave", 0, 1.0, z0) {
+            line_plot(
+                &dir.join("heave.png"),
+                "Boom heave (from its start)",
+                "time (s)",
+                "heave (m)",
+                &[s],
+                true,
+            )?;
+            figures.push(("Heave".into(), "heave.png".into()));
+        }
+        // The tow-line force: what the tow supplies beyond the fluid's pull, along x.
+        if let Some(s) = t.series(
+            "time_s",
+            "boom.constraint_fx_N_per_m",
+            "tow force",
+            1,
+            -1.0,
+            0.0,
+        ) {
+            line_plot(
+                &dir.join("tow_force.png"),
+                "Tow force (toward the front)",
+                "time (s)",
+                "force (N/m)",
+                &[s],
+                true,
+            )?;
+            figures.push(("Tow force".into(), "tow_force.png".into()));
+        }
+        let late = |col: &str| -> Option<f64> {
+            let (ts, v) = (t.col("time_s")?, t.col(col)?);
+            let t_end = *ts.last()?;
+            let w: Vec<f64> = ts
+                .iter()
+                .zip(&v)
+                .filter(|(a, _)| **a >= 0.5 * t_end)
+                .map(|(_, b)| *b)
+                .collect();
+            Some(w.iter().sum::<f64>() / w.len().max(1) as f64)
+        };
+        if let (Some(z), Some(f)) = (late("boom.z_m"), late("boom.constraint_fx_N_per_m")) {
+            let _ = writeln!(
+                md,
+                "## Boom\n\n- mean heave over the second half of the run: {:.4} m from the start ({:.1}% of the draft)\n- mean tow force over the second half: {:.1} N per metre of boom\n",
+                z - z0,
+                100.0 * (z - z0) / case.boom.as_ref().map_or(1.0, |b| b.draft()),
+                -f
+            );
+        }
+    }
+    if figures.is_empty() {
+        bail!("{}: no oil.csv or bodies.csv to report on", run.display());
+    }
+    md.push_str("## Figures\n\n");
+    for (title, file) in &figures {
+        let _ = writeln!(md, "![{title}](report/{file})\n");
+    }
+    crate::output::write_atomic(&run.join("report.md"), md.as_bytes())?;
+    Ok(md)
+}

@@ -1,0 +1,160 @@
+//! `render`, `report` and `sweep` on short boom runs: the files a user gets, with the colours,
+//! rows and values they should hold, and a sweep that resumes instead of running again.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+
+fn boomsph(args: &[&str], dir: &Path) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_boomsph"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "boomsph {args:?} failed:\n{text}");
+    text
+}
+
+#[test]
+fn render_and_report_a_boom_run() {
+    let dir = common::run_dir("boom_tools");
+    std::fs::create_dir_all(&dir).unwrap();
+    boomsph(
+        &[
+            "run",
+            "boom-short",
+            "--quiet",
+            "--out",
+            "run",
+            "--set",
+            "time.end=0.3",
+            "--threads",
+            "2",
+        ],
+        &dir,
+    );
+    let run = dir.join("run");
+    boomsph(
+        &["render", "run", "--window", "boom", "--width", "400"],
+        &dir,
+    );
+    let frames = run.join("render-boom");
+    let pngs = std::fs::read_dir(&frames)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "png")
+        })
+        .count();
+    assert_eq!(pngs, 4, "one PNG per output (t = 0, 0.1, 0.2, 0.3 s)");
+    let gif = std::fs::read(frames.join("animation.gif")).unwrap();
+    assert!(gif.starts_with(b"GIF89a") && gif.len() > 1000);
+    // The first frame shows water, oil and the boom in their colours.
+    let img = image::open(frames.join("frame_0000.png"))
+        .unwrap()
+        .to_rgb8();
+    let has = |c: [u8; 3]| img.pixels().any(|p| p.0 == c);
+    assert!(has([120, 170, 230]), "water");
+    assert!(has([90, 50, 10]), "oil");
+    assert!(has([220, 40, 40]), "boom");
+    let md = boomsph(&["report", "run"], &dir);
+    assert!(md.contains("retention length at the end"), "{md}");
+    for f in [
+        "retention_length.png",
+        "escaped.png",
+        "heave.png",
+        "tow_force.png",
+    ] {
+        assert!(run.join("report").join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn sweep_runs_the_matrix_once_and_tabulates_it() {
+    let dir = common::run_dir("boom_sweep");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("s.toml"),
+        "name = \"t\"\ncase = \"boom-short\"\nbooms = [\"A\", \"C\"]\nwaves = [false]\nset = [\"time.end=0.2\"]\n\
+         reference = [{ boom = \"C\", oil = \"heavy-oil\", speed = 0.3, waves = false, retention_length = 0.5 }]\n",
+    )
+    .unwrap();
+    let out = boomsph(
+        &[
+            "sweep",
+            "s.toml",
+            "--out",
+            "sw",
+            "--jobs",
+            "2",
+            "--threads",
+            "2",
+        ],
+        &dir,
+    );
+    assert!(out.contains("| heavy-oil |"), "{out}");
+    let csv = std::fs::read_to_string(dir.join("sw/results.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2, "{csv}");
+    // C's row carries the reference and the relative difference.
+    let c = rows
+        .iter()
+        .find(|r| r.starts_with("C-heavy-oil-0.30-calm"))
+        .unwrap();
+    let cols: Vec<&str> = c.split(',').collect();
+    let ours: f64 = cols[8].parse().unwrap();
+    let diff: f64 = cols[15].parse().unwrap();
+    assert!(
+        cols[6] == "finished" && (diff - (ours / 0.5 - 1.0)).abs() < 1e-3,
+        "{c}"
+    );
+    // Again: nothing is run a second time.
+    let again = boomsph(&["sweep", "s.toml", "--out", "sw"], &dir);
+    assert_eq!(again.matches("finished before, kept").count(), 2, "{again}");
+}
+
+/// A boom run stopped and resumed writes the same oil.csv and slick.csv as one run straight
+/// through (the rows after the checkpoint are dropped and written again).
+#[test]
+fn resumed_boom_run_writes_the_same_oil_rows() {
+    let dir = common::run_dir("boom_resume");
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |out: &str, end: &str, resume: bool| {
+        let mut a = vec![
+            "run",
+            "boom-short",
+            "--quiet",
+            "--out",
+            out,
+            "--threads",
+            "2",
+        ];
+        a.extend(["--set", end]);
+        if resume {
+            a.push("--resume");
+        }
+        boomsph(&a, &dir);
+    };
+    run("straight", "time.end=0.4", false);
+    run("parts", "time.end=0.2", false);
+    // A row written after the checkpoint by a crashed run is dropped on resume.
+    let oil = dir.join("parts/oil.csv");
+    let mut text = std::fs::read_to_string(&oil).unwrap();
+    text.push_str("9.9,99,0,0,0,0,0,0,0,0,0,0,0,0,0,0\n");
+    std::fs::write(&oil, text).unwrap();
+    run("parts", "time.end=0.4", true);
+    for f in ["oil.csv", "slick.csv"] {
+        let a = std::fs::read_to_string(dir.join("straight").join(f)).unwrap();
+        let b = std::fs::read_to_string(dir.join("parts").join(f)).unwrap();
+        assert_eq!(a, b, "{f}");
+    }
+}
