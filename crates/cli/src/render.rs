@@ -15,7 +15,7 @@ pub struct RenderOptions {
     pub width: u32,
     /// Draw every n-th frame.
     pub every: usize,
-    /// Output folder (default RUN/render-<window>).
+    /// Output folder (default `RUN/render-WINDOW`).
     pub out: Option<PathBuf>,
     /// Also write the animated GIF.
     pub gif: bool,

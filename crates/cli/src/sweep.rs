@@ -16,7 +16,7 @@ use std::sync::{Arc, Mutex};
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Sweep {
-    /// Name, for the default output folder runs/sweep-<name>.
+    /// Name, for the default output folder `runs/sweep-NAME`.
     pub name: String,
     /// Free text.
     #[serde(default)]
