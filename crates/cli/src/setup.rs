@@ -1,5 +1,6 @@
 //! Builds particles and the solver configuration from a validated case.
 
+use crate::boom::offset_line;
 use crate::case::{Body, Case, DofSpec, FluidShape, WallShape};
 use anyhow::{bail, Result};
 use sph::bodies::{polygon_properties, BodyDef, DampingZone, Dof, Motion};
@@ -46,27 +47,6 @@ pub fn body_outline(b: &Body) -> Vec<Vector> {
         }
         _ => b.points.iter().flatten().map(|p| v(*p)).collect(),
     }
-}
-
-/// The polyline `c` offset by `d` (m) to its left (seen walking from the first point to the
-/// last), with mitred joins.
-fn offset_line(c: &[Vector], d: Real) -> Vec<Vector> {
-    let normal = |a: Vector, b: Vector| (b - a).normalize_or_zero().perp();
-    (0..c.len())
-        .map(|i| {
-            let n = if i == 0 {
-                normal(c[0], c[1])
-            } else if i + 1 == c.len() {
-                normal(c[i - 1], c[i])
-            } else {
-                let (n0, n1) = (normal(c[i - 1], c[i]), normal(c[i], c[i + 1]));
-                let m = (n0 + n1).normalize_or_zero();
-                // The mitre: length 1 / cos(half the turn) along the bisector.
-                m / m.dot(n0).max(0.2)
-            };
-            c[i] + n * d
-        })
-        .collect()
 }
 
 fn outline_arr(pts: &[Vector]) -> Vec<[f64; 2]> {
