@@ -120,13 +120,9 @@ impl OilProbe {
     }
 }
 
-/// The `oil` metrics of summary.json from the text of oil.csv: the final and late-time mean
-/// retention length, the largest thickness, and the failure step (the first output step whose
-/// escaped mass exceeds `threshold` of the oil and at least one particle of mass
-/// `particle_mass`), with its time and how the oil escaped.
-pub fn summarize(csv: &str, threshold: Real, particle_mass: Real) -> Value {
-    let rows: Vec<Vec<f64>> = csv
-        .lines()
+/// The data rows of a CSV text (its header line skipped) as numbers; NaN where a field is not one.
+pub fn csv_rows(text: &str) -> Vec<Vec<f64>> {
+    text.lines()
         .skip(1)
         .filter(|l| !l.trim().is_empty())
         .map(|l| {
@@ -134,7 +130,15 @@ pub fn summarize(csv: &str, threshold: Real, particle_mass: Real) -> Value {
                 .map(|x| x.parse().unwrap_or(f64::NAN))
                 .collect()
         })
-        .collect();
+        .collect()
+}
+
+/// The `oil` metrics of summary.json from the text of oil.csv: the final and late-time mean
+/// retention length, the largest thickness, and the failure step (the first output step whose
+/// escaped mass exceeds `threshold` of the oil and at least one particle of mass
+/// `particle_mass`), with its time and how the oil escaped.
+pub fn summarize(csv: &str, threshold: Real, particle_mass: Real) -> Value {
+    let rows = csv_rows(csv);
     if rows.is_empty() {
         return json!(null);
     }

@@ -17,21 +17,14 @@ impl Table {
     fn read(path: &Path) -> Result<Table> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read {}", path.display()))?;
-        let mut lines = text.lines();
-        let head = lines
+        let head = text
+            .lines()
             .next()
             .unwrap_or_default()
             .split(',')
             .map(str::to_string)
             .collect();
-        let rows = lines
-            .filter(|l| !l.trim().is_empty())
-            .map(|l| {
-                l.split(',')
-                    .map(|x| x.parse().unwrap_or(f64::NAN))
-                    .collect()
-            })
-            .collect();
+        let rows = crate::oil::csv_rows(&text);
         Ok(Table { head, rows })
     }
     fn col(&self, name: &str) -> Option<Vec<f64>> {

@@ -4,20 +4,10 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
 fn boomsph(args: &[&str], dir: &Path) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_boomsph"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(out.status.success(), "boomsph {args:?} failed:\n{text}");
+    let (code, text) = common::boomsph_in(args, dir);
+    assert_eq!(code, 0, "boomsph {args:?} failed:\n{text}");
     text
 }
 

@@ -37,3 +37,18 @@ pub fn run_case(c: &Case, dir: &Path, threads: usize, resume: bool) -> serde_jso
 pub fn data_dir() -> PathBuf {
     boomsph::validate::data_dir(None).expect("shared/data beside the repository")
 }
+
+/// Runs the `boomsph` program in `dir`: (exit code, stdout and stderr together).
+pub fn boomsph_in(args: &[&str], dir: &Path) -> (i32, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_boomsph"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (out.status.code().unwrap_or(-1), text)
+}

@@ -5,20 +5,9 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
 fn boomsph(args: &[&str], dir: &Path) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_boomsph"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    (out.status.code().unwrap_or(-1), text)
+    common::boomsph_in(args, dir)
 }
 
 const GOOD: &str = r#"
