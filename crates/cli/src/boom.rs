@@ -321,23 +321,19 @@ fn clip_below(poly: &[Vector], level: Real) -> Vec<Vector> {
 }
 
 /// The still-water level under the boom: the top row of the water lattice (dp/2 above the
-/// highest particle centre) of the fluid box or polygon that spans `x`.
-/// The still-water level under the boom and the origin of that water's lattice (m).
-pub fn lattice_water_level(c: &Case, x: Real) -> Option<(Real, Vector)> {
+/// highest particle centre) of the fluid box that spans `x` (m).
+pub fn lattice_water_level(c: &Case, x: Real) -> Option<Real> {
     c.geometry
         .fluid
         .iter()
         .filter_map(|f| match f {
             FluidShape::Box { min, max, .. } if min[0] <= x && x <= max[0] => {
                 let n = ((max[1] - min[1]) / c.dp + 1e-9).floor();
-                Some((min[1] + n * c.dp, Vector::new(min[0], min[1])))
+                Some(min[1] + n * c.dp)
             }
             _ => None,
         })
-        .fold(None, |a: Option<(Real, Vector)>, z| match a {
-            Some(a) if a.0 >= z.0 => Some(a),
-            _ => Some(z),
-        })
+        .reduce(Real::max)
 }
 
 /// Builds the boom's outline, particles and mass at spacing `dp`, floating at `waterline` in
@@ -423,12 +419,9 @@ pub fn water_density(c: &Case) -> Real {
         .map_or(1000.0, |f| f.rho0)
 }
 
-/// The boom's still-water level (m): as set, or the top of the water lattice at the float; and
-/// the origin of the water's lattice (m).
-pub fn waterline(c: &Case, b: &Boom) -> Result<(Real, Vector)> {
-    let lattice = lattice_water_level(c, b.x);
-    let origin = lattice.map_or(Vector::ZERO, |l| l.1);
-    match b.waterline.map(|z| (z, origin)).or(lattice) {
+/// The boom's still-water level (m): as set, or the top of the water lattice at the float.
+pub fn waterline(c: &Case, b: &Boom) -> Result<Real> {
+    match b.waterline.or_else(|| lattice_water_level(c, b.x)) {
         Some(z) => Ok(z),
         None => bail!(
             "key `boom.waterline`: no fluid box spans the float at x = {} m; set boom.waterline (m)",
@@ -443,8 +436,7 @@ pub fn boom_body(c: &Case) -> Result<Option<(Body, BoomGeometry)>> {
     let Some(b) = &c.boom else {
         return Ok(None);
     };
-    let (level, _) = waterline(c, b)?;
-    let g = geometry(b, c.dp, level, water_density(c));
+    let g = geometry(b, c.dp, waterline(c, b)?, water_density(c));
     let (_, centroid, _) = polygon_properties(&g.outline);
     let body = Body {
         name: BOOM_BODY.into(),

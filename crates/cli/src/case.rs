@@ -1577,28 +1577,18 @@ fn validate_boom(c: &Case, b: &crate::boom::Boom, one_of: &OneOf) -> Result<()> 
         }
         for (i, s) in b.skirt.iter().enumerate() {
             let key = format!("boom.skirt[{i}]");
-            match s {
-                crate::boom::Segment::Line { length, angle } => {
-                    within(&format!("{key}.length"), *length, 1e-6, 100.0, "m")?;
-                    within(
-                        &format!("{key}.angle"),
-                        *angle,
-                        -90.0,
-                        90.0,
-                        "degrees from the vertical, + toward the front",
-                    )?;
-                }
-                crate::boom::Segment::Arc { radius, angle } => {
-                    within(&format!("{key}.radius"), *radius, 1e-6, 100.0, "m")?;
-                    within(
-                        &format!("{key}.angle"),
-                        *angle,
-                        -90.0,
-                        90.0,
-                        "degrees from the vertical, + toward the front",
-                    )?;
-                }
-            }
+            let (name, size, angle) = match s {
+                crate::boom::Segment::Line { length, angle } => ("length", length, angle),
+                crate::boom::Segment::Arc { radius, angle } => ("radius", radius, angle),
+            };
+            within(&format!("{key}.{name}"), *size, 1e-6, 100.0, "m")?;
+            within(
+                &format!("{key}.angle"),
+                *angle,
+                -90.0,
+                90.0,
+                "degrees from the vertical, + toward the front",
+            )?;
         }
     } else if !b.skirt.is_empty() {
         bail!(

@@ -53,7 +53,7 @@ fn scene(run: &Path, window: &str) -> Result<Scene> {
     if let Some(b) = &c.boom {
         title = format!("{} - boom {}, {}, {} m/s", c.name, b.kind, c.oil, b.speed);
         if window == "boom" {
-            let (level, _) = crate::boom::waterline(&c, b)?;
+            let level = crate::boom::waterline(&c, b)?;
             let length = c.slick.as_ref().map_or(2.0, |s| s.length);
             win = Some((
                 level,
