@@ -2,7 +2,7 @@
 # The project's test command (README; .ci/run calls it). On a fresh machine it installs what the
 # tests need, then runs:
 #   1. cargo fmt --check, cargo clippy -D warnings, cargo doc (kept clean by project rule);
-#   2. cargo test --release --workspace (unit tests, validation at CI resolution, determinism,
+#   2. cargo test --profile ci --workspace (unit tests, validation at CI resolution, determinism,
 #      resume, error handling);
 #   3. an independent reader check: the `vtk` Python package opens a run's particle files.
 set -euo pipefail
@@ -19,13 +19,14 @@ if [[ ! -e /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ]] && command -v apt-
 fi
 
 cargo fmt --all -- --check
-cargo clippy --release --workspace --all-targets -- -D warnings
-RUSTDOCFLAGS="-D warnings" cargo doc --release --workspace --no-deps --quiet
-cargo test --release --workspace
+# The `ci` profile (Cargo.toml): release optimisation, built several times faster than `release`.
+cargo clippy --profile ci --workspace --all-targets -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --profile ci --workspace --no-deps --quiet
+cargo test --profile ci --workspace
 
 # Independent reader: a short still-water run, opened with VTK's XML reader.
 run=target/vtk-check
 rm -rf "$run"
-target/release/boomsph run still-water --quiet --out "$run" --set time.end=0.02 --set time.output=0.01
+target/ci/boomsph run still-water --quiet --out "$run" --set time.end=0.02 --set time.output=0.01
 .venv/bin/python scripts/check_vtp.py "$run"
 echo "vtk: 1 passed, 0 failed"

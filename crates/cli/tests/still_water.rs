@@ -1,5 +1,6 @@
-//! Still water, 1 m deep, 2 s: validation 2 of the core issue (DBC walls) and validation 1 of
-//! the mDBC issue (the default walls).
+//! Still water, 1 m deep, 2 s, at dp = 0.025 m (40 rows; the case and `validate still-water` run
+//! 0.02 m, docs/validation.md sections 2 and 5): validation 2 of the core issue (DBC walls) and
+//! validation 1 of the mDBC issue (the default walls).
 //!
 //! Reference: hydrostatics, p = rho0 g (H - z), and the weight of the water carried by the tank.
 //! Tolerances (the issues'): every probe in the fluid below the top three particle rows within
@@ -15,9 +16,13 @@
 mod common;
 
 fn check(walls: &str) {
-    let c = common::builtin("still-water", &[&format!("physics.walls={walls}")]);
+    let c = common::builtin(
+        "still-water",
+        &[&format!("physics.walls={walls}"), "dp=0.025"],
+    );
     let dir = common::run_dir(&format!("still_water_{walls}"));
-    let summary = common::run_case(&c, &dir, 2, false);
+    // One worker thread: the two tests of this file run side by side on CI's two cores.
+    let summary = common::run_case(&c, &dir, 1, false);
     assert_eq!(summary["status"], "finished");
     let sw = boomsph::validate::still_water(&dir).unwrap();
     let mut checked = 0;

@@ -1,14 +1,16 @@
 //! The numerical wave tank at CI resolution (issue 5, validation 3 reduced): T = 1.0 s waves of
-//! H = 0.04 m in 0.5 m of water at dp = 0.025 (20 rows in the depth, H = 1.6 dp, L = 60 dp),
-//! gauges from 1 to 5/3 wavelengths from the paddle, so that the run is 12 s.
+//! H = 0.04 m in 0.5 m of water at dp = 1/30 m (15 rows in the depth, H = 1.2 dp, L = 45 dp; the
+//! 0.1 m paddle is 3 dp thick), gauges from 1 to 5/3 wavelengths from the paddle, so that the
+//! run is 14 s.
 //! `boomsph validate waves` runs the issue's set-up; docs/validation.md, section 15, reports it.
 //!
 //! Reference: linear theory (the dispersion relation; Biesel's transfer function for the stroke).
 //! Tolerances (the issue's): wavelength within 3% of the dispersion relation, reflection
 //! coefficient under 10% with the damping zone; the paddle's motion is the Biesel stroke to
 //! rounding. NOT checked here: the issue's incident height within 5%. At this resolution the
-//! height between 1 and 5/3 L is 6.5% low (0.0374 m; the waves lose height as they travel, 2% per
-//! wavelength at dp = 0.02), so the height criterion is not met at CI resolution and is left to
+//! height between 1 and 5/3 L is 5.5% low (0.0378 m; 6.5% at dp = 0.025; the waves lose height
+//! as they travel, 2% per wavelength at dp = 0.02), so the height criterion is not met at CI
+//! resolution and is left to
 //! the ignored full-resolution test below, which does not pass yet either (5.5% low at
 //! dp = 0.02). The run prints the height for the record.
 
@@ -25,7 +27,7 @@ fn flume(period: f64, from: f64, to: f64, dp: &str) -> boomsph::case::Case {
 #[test]
 fn piston_waves_have_the_dispersion_wavelength_and_little_reflection() {
     let (from, to) = (1.0, 5.0 / 3.0);
-    let c = flume(1.0, from, to, "dp=0.025");
+    let c = flume(1.0, from, to, "dp=0.03333333333333333");
     let dir = common::run_dir("waves_T1");
     let s = common::run_case(&c, &dir, 2, false);
     assert_eq!(s["status"], "finished");
