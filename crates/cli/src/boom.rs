@@ -55,7 +55,8 @@ pub struct Boom {
     /// Tow speed toward the front (m/s).
     #[serde(default = "d_speed")]
     pub speed: f64,
-    /// Length of the smooth (1 - cos) start of the tow (s).
+    /// Length of the smooth (1 - cos) start of the tow (s); the default 3 s is longer than the
+    /// boom's heave period (about 2 s), so that the start excites little heave.
     #[serde(default = "d_ramp")]
     pub ramp: f64,
     /// Pitch: "locked" or "free".
@@ -128,7 +129,7 @@ fn d_speed() -> f64 {
     0.30
 }
 fn d_ramp() -> f64 {
-    1.0
+    3.0
 }
 fn d_locked() -> String {
     "locked".into()
@@ -301,6 +302,31 @@ pub struct BoomGeometry {
     /// Mass per metre that floats the boom at its draft (kg/m): rho_w times the outline's area
     /// below the water line (Archimedes).
     pub mass: Real,
+}
+
+impl BoomGeometry {
+    /// The skirt's horizontal reach toward the front (-x), from its top to its tip (m): 0 for a
+    /// vertical skirt, negative for one bent toward the rear.
+    pub fn forward_reach(&self) -> Real {
+        match (self.centre_line.first(), self.centre_line.last()) {
+            (Some(top), Some(tip)) => top.x - tip.x,
+            _ => 0.0,
+        }
+    }
+
+    /// The heave (m, negative: down) by which the tow's load on the skirt sinks the boom, for a
+    /// tow force `tow` (N/m, the force pulling the boom toward the front, positive) in water of
+    /// density `rho_water` (kg/m3) under gravity `g` (m/s2): the tow force over the wetted depth D
+    /// (water line to the tip of the skirt's centre line) is the mean pressure
+    /// difference across the boom; on the skirt's forward reach l_h it pushes down tow l_h / D,
+    /// which the float carries by sinking that over rho g W (docs/boom.md, "Heave of a towed
+    /// boom"). A model that takes the pressure difference as uniform over the depth.
+    pub fn skirt_load_heave(&self, tow: Real, rho_water: Real, g: Real) -> Real {
+        let tip = self.centre_line.last().map_or(self.skirt_tip_z, |p| p.y);
+        let depth = self.waterline - tip;
+        let width = self.rear_x - self.front_x;
+        -tow * self.forward_reach() / depth / (rho_water * g * width)
+    }
 }
 
 /// Clips a polygon to the half plane z <= level (Sutherland-Hodgman).
@@ -553,6 +579,26 @@ mod tests {
                 assert!((a - 45.0).abs() <= tol, "{k}: end direction {a} degrees");
             }
         }
+    }
+
+    /// The skirt-load heave: C reaches 0.25 m forward over a wetted depth of 0.9 m, so 100 N/m
+    /// of tow sinks its 0.3 m float by 100 x 0.25 / 0.9 / (1000 x 9.81 x 0.3); A is not loaded
+    /// and a skirt bent toward the rear lifts.
+    #[test]
+    fn skirt_load_heave_follows_the_forward_reach() {
+        let g = |b: &Boom| geometry(b, 0.02, 2.0, 1000.0);
+        let c = g(&boom("C"));
+        assert!((c.forward_reach() - 0.25).abs() < 1e-12);
+        let expect = -100.0 * 0.25 / 0.9 / (1000.0 * 9.81 * 0.3);
+        assert!((c.skirt_load_heave(100.0, 1000.0, 9.81) - expect).abs() < 1e-12);
+        assert_eq!(g(&boom("A")).skirt_load_heave(100.0, 1000.0, 9.81), 0.0);
+        let back: Boom = toml::from_str(
+            "type = \"custom\"\nx = 5.0\nskirt = [{ kind = \"line\", length = 0.5, angle = 0 }, { kind = \"line\", length = 0.2, angle = -30 }]\n",
+        )
+        .unwrap();
+        let b = g(&back);
+        assert!((b.forward_reach() + 0.1).abs() < 1e-12);
+        assert!(b.skirt_load_heave(100.0, 1000.0, 9.81) > 0.0);
     }
 
     /// The arc is tangent to the vertical at its top: its first chord is 1.5 degrees off.

@@ -238,11 +238,23 @@ pub fn report(run: &Path) -> Result<String> {
         if let (Some(z), Some(f)) = (late("boom.z_m"), late("boom.constraint_fx_N_per_m")) {
             let _ = writeln!(
                 md,
-                "## Boom\n\n- mean heave over the second half of the run: {:.4} m from the start ({:.1}% of the draft)\n- mean tow force over the second half: {:.1} N per metre of boom\n",
+                "## Boom\n\n- mean heave over the second half of the run: {:.4} m from the start ({:.1}% of the draft)\n- mean tow force over the second half: {:.1} N per metre of boom",
                 z - z0,
                 100.0 * (z - z0) / case.boom.as_ref().map_or(1.0, |b| b.draft()),
                 -f
             );
+            if let Some((_, g)) = crate::boom::boom_body(&case)? {
+                let _ = writeln!(
+                    md,
+                    "- the tow's load on the skirt (its forward reach {:.3} m; docs/boom.md, \"Heave of a towed boom\") explains a heave of {:.4} m\n",
+                    g.forward_reach(),
+                    g.skirt_load_heave(
+                        -f,
+                        crate::boom::water_density(&case),
+                        -case.physics.gravity[1]
+                    )
+                );
+            }
         }
     }
     if figures.is_empty() {

@@ -1,18 +1,22 @@
 //! The boom end to end (issue 6) at CI resolution: the built-in case `boom-short` (dp = 0.05 m, a
-//! 5 m tank 2.25 m deep, boom C towed at 0.30 m/s for 4 s into a slick of heavy oil one particle
-//! thick).
+//! 5 m tank 2.25 m deep, a boom towed at 0.30 m/s, after a 3 s ramp, for 6 s into a slick of
+//! heavy oil one particle thick).
 //!
-//! References: the prescribed tow (exact), Archimedes (the boom's mass is the water it displaces
-//! at its draft), and the paper's statement that booms hold oil at 0.30 m/s (Table 3: no failure
-//! during its runs). Tolerances: the tow to rounding; the draft of the boom at rest within the
-//! issue's 5%; no fluid particle crossing the skirt above its tip (any crossing is a leak); no
-//! oil behind the skirt. The towed boom's mean heave is checked only for keeping at least half
-//! the float's freeboard (it stays afloat): at this resolution it sinks 2.2 cm, 14% of its draft
-//! (docs/boom.md), which does not meet the issue's 5%.
+//! References: the prescribed tow (exact); Archimedes (the boom's mass is the water it displaces
+//! at its draft); the paper's statement that booms hold oil at 0.30 m/s (Table 3: no failure
+//! during its runs); for the sinkage of a forward-bent skirt, the load of the pressure difference
+//! across the boom on the skirt's bent part (docs/boom.md, "Heave of a towed boom").
+//! Tolerances: the tow to rounding; the mean heave of boom A (vertical skirt: no vertical load
+//! from the tow) after the ramp within the issue's 5% of its draft; no fluid particle crossing
+//! the skirt above its tip (any crossing is a leak); no oil behind the skirt. Boom C sinks more
+//! than 5% (13% at this resolution): the test checks that its sinkage is the skirt load's, within
+//! a factor of 2 (the load model takes the pressure difference as uniform over the depth, and the
+//! tow force in this closed tank swings by +-150 N/m with its sloshing over the 2 s averaged).
 
 mod common;
 
-use boomsph::boom::boom_body;
+use boomsph::boom::{boom_body, water_density};
+use boomsph::case::Case;
 use boomsph::output::{read_vtp, run_frames};
 
 fn col(csv: &str, name: &str) -> Vec<f64> {
@@ -25,41 +29,32 @@ fn col(csv: &str, name: &str) -> Vec<f64> {
         .collect()
 }
 
-#[test]
-fn towed_boom_holds_the_oil_and_nothing_leaks_through_the_skirt() {
-    let c = common::builtin("boom-short", &[]);
-    let dir = common::run_dir("boom_short");
-    let s = common::run_case(&c, &dir, 2, false);
-    assert_eq!(s["status"], "finished");
-    let (_, g) = boom_body(&c).unwrap().unwrap();
-    let b = c.boom.as_ref().unwrap();
+/// Mean of `v` over the rows with `t >= from`.
+fn mean_after(t: &[f64], v: &[f64], from: f64) -> f64 {
+    let late: Vec<f64> = t
+        .iter()
+        .zip(v)
+        .filter(|(t, _)| **t >= from - 1e-9)
+        .map(|(_, v)| *v)
+        .collect();
+    late.iter().sum::<f64>() / late.len() as f64
+}
 
-    // The tow: after the (1 - cos) ramp of length r the boom has moved v (t - r/2).
+/// Runs boom-short with `sets` into `name`; checks the tow (after the (1 - cos) ramp of length r
+/// the boom has moved v (t - r/2)) and that the oil stayed in front of the boom, held against it.
+fn towed(name: &str, sets: &[&str]) -> (Case, std::path::PathBuf) {
+    let c = common::builtin("boom-short", sets);
+    let dir = common::run_dir(name);
+    // One worker thread: the two tests of this file run side by side on CI's two cores.
+    let s = common::run_case(&c, &dir, 1, false);
+    assert_eq!(s["status"], "finished");
+    let b = c.boom.as_ref().unwrap();
     let bodies = std::fs::read_to_string(dir.join("bodies.csv")).unwrap();
-    let (t, x, z) = (
-        col(&bodies, "time_s"),
-        col(&bodies, "boom.x_m"),
-        col(&bodies, "boom.z_m"),
-    );
+    let (t, x) = (col(&bodies, "time_s"), col(&bodies, "boom.x_m"));
     let n = t.len() - 1;
     let expect = x[0] - b.speed * (t[n] - 0.5 * b.ramp);
     assert!((x[n] - expect).abs() < 1e-9, "x {} expected {expect}", x[n]);
 
-    // Heave after the start (t > 2 s): mean sinkage.
-    let late: Vec<f64> = t
-        .iter()
-        .zip(&z)
-        .filter(|(t, _)| **t > 2.0)
-        .map(|(_, zi)| *zi - z[0])
-        .collect();
-    let sink = late.iter().sum::<f64>() / late.len() as f64;
-    let freeboard = b.float_height - b.draft();
-    assert!(
-        sink.abs() < 0.5 * freeboard,
-        "mean heave {sink:.4} m: the float lost more than half its freeboard of {freeboard} m"
-    );
-
-    // Oil: none behind the skirt, a body of oil held against the boom.
     let oil = std::fs::read_to_string(dir.join("oil.csv")).unwrap();
     let esc = col(&oil, "escaped_fraction");
     assert!(esc.iter().all(|e| *e == 0.0), "escaped {esc:?}");
@@ -71,6 +66,53 @@ fn towed_boom_holds_the_oil_and_nothing_leaks_through_the_skirt() {
         rl[rl.len() - 1]
     );
     assert_eq!(s["metrics"]["oil"]["failed"], false);
+    (c, dir)
+}
+
+/// Boom A (a vertical skirt, which the tow loads only horizontally) towed at 0.30 m/s floats at
+/// its draft: mean heave from 1 s after the ramp within 5% of the draft.
+#[test]
+fn towed_boom_floats_at_its_draft_and_holds_the_oil() {
+    let (c, dir) = towed("boom_towed_a", &["boom.type=A"]);
+    let b = c.boom.as_ref().unwrap();
+    let bodies = std::fs::read_to_string(dir.join("bodies.csv")).unwrap();
+    let (t, z) = (col(&bodies, "time_s"), col(&bodies, "boom.z_m"));
+    let dz = mean_after(&t, &z, b.ramp + 1.0) - z[0];
+    let draft = b.draft();
+    assert!(
+        dz.abs() <= 0.05 * draft,
+        "mean heave {dz:.4} m from the draft {draft} m ({:.1}%)",
+        100.0 * dz.abs() / draft
+    );
+}
+
+/// Boom C (the lower skirt bent toward the front) towed at 0.30 m/s: no fluid particle passes
+/// through the skirt, the oil is held, and the boom sinks by what the tow's load on the bent
+/// skirt explains.
+#[test]
+fn towed_boom_c_holds_the_oil_and_nothing_leaks_through_the_skirt() {
+    let (c, dir) = towed("boom_short", &[]);
+    let (_, g) = boom_body(&c).unwrap().unwrap();
+    let b = c.boom.as_ref().unwrap();
+    let bodies = std::fs::read_to_string(dir.join("bodies.csv")).unwrap();
+    let (t, z) = (col(&bodies, "time_s"), col(&bodies, "boom.z_m"));
+
+    // Heave from 1 s after the ramp: the mean sinkage, and the sinkage the skirt's load explains
+    // (BoomGeometry::skirt_load_heave: the tow force over the wetted depth D pushes down on the
+    // skirt's forward reach l_h with F l_h / D, which sinks the float by that over rho g W).
+    let from = b.ramp + 1.0;
+    let sink = mean_after(&t, &z, from) - z[0];
+    let tow = -mean_after(&t, &col(&bodies, "boom.constraint_fx_N_per_m"), from);
+    let model = g.skirt_load_heave(tow, water_density(&c), -c.physics.gravity[1]);
+    let freeboard = b.float_height - b.draft();
+    assert!(
+        sink.abs() < 0.5 * freeboard,
+        "mean heave {sink:.4} m: the float lost more than half its freeboard of {freeboard} m"
+    );
+    assert!(
+        sink < 0.5 * model && sink > 2.0 * model,
+        "mean heave {sink:.4} m, the skirt load gives {model:.4} m (tow {tow:.1} N/m)"
+    );
 
     // No fluid particle crosses the skirt's centre line above its tip between two frames.
     let frames = run_frames(&dir).unwrap();
@@ -126,31 +168,4 @@ fn towed_boom_holds_the_oil_and_nothing_leaks_through_the_skirt() {
         "{checked} particle moves checked"
     );
     assert_eq!(leaks, 0, "{leaks} fluid particles crossed the skirt");
-}
-
-/// A boom at rest, free to heave, floats at its draft: its mass is the water it displaces, and
-/// the fluid's force must carry it there (type A: its faces lie on the lattice).
-#[test]
-fn boom_at_rest_floats_at_its_draft() {
-    let c = common::builtin(
-        "boom-short",
-        &["boom.type=A", "boom.speed=0", "time.end=1.5"],
-    );
-    let dir = common::run_dir("boom_rest");
-    common::run_case(&c, &dir, 2, false);
-    let bodies = std::fs::read_to_string(dir.join("bodies.csv")).unwrap();
-    let (t, z) = (col(&bodies, "time_s"), col(&bodies, "boom.z_m"));
-    let late: Vec<f64> = t
-        .iter()
-        .zip(&z)
-        .filter(|(t, _)| **t > 0.5)
-        .map(|(_, zi)| *zi - z[0])
-        .collect();
-    let dz = late.iter().sum::<f64>() / late.len() as f64;
-    let draft = c.boom.as_ref().unwrap().draft();
-    assert!(
-        dz.abs() <= 0.05 * draft,
-        "mean heave {dz:.4} m from the draft {draft} m ({:.1}%)",
-        100.0 * dz.abs() / draft
-    );
 }
