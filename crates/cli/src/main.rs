@@ -389,20 +389,35 @@ fn real_main(cli: Cli) -> Result<()> {
                 );
             }
             if let (Some(b), Some((_, g))) = (&c.boom, boomsph::boom::boom_body(&c)?) {
+                let skirt = if b.kind == "custom" {
+                    let tip = g.centre_line.last().copied().unwrap_or_default();
+                    let dx = tip.x - b.x;
+                    format!(
+                        "custom skirt of {} segments reaching {} m below the float, its tip {} m {} of the float's centre",
+                        b.skirt.len(),
+                        g4(g.float_bottom - tip.y),
+                        g4(dx.abs()),
+                        if dx < 0.0 { "toward the front (-x)" } else { "toward the rear (+x)" }
+                    )
+                } else {
+                    format!(
+                        "skirt {} m high (H1 = {} m, H2 = {} m{})",
+                        g4(b.skirt_height),
+                        g4(b.upper_height()),
+                        g4(b.skirt_height - b.upper_height()),
+                        if matches!(b.kind.as_str(), "B" | "C" | "D" | "E") {
+                            format!(", {} degrees", g4(b.angle))
+                        } else {
+                            String::new()
+                        }
+                    )
+                };
                 println!(
-                    "boom type {}: float {} x {} m at draft {} m, skirt {} m high (H1 = {} m, H2 = {} m{}), {} rows of particles = {} m thick; towed at {} m/s toward -x after a {} s ramp, heave {}, pitch {}",
+                    "boom type {}: float {} x {} m at draft {} m, {skirt}, {} rows of particles = {} m thick; towed at {} m/s toward -x after a {} s ramp, heave {}, pitch {}",
                     b.kind,
                     g4(b.float_width),
                     g4(b.float_height),
                     g4(b.draft()),
-                    g4(b.skirt_height),
-                    g4(b.upper_height()),
-                    g4(b.skirt_height - b.upper_height()),
-                    if matches!(b.kind.as_str(), "B" | "C" | "D" | "E") {
-                        format!(", {} degrees", g4(b.angle))
-                    } else {
-                        String::new()
-                    },
                     g.rows,
                     g4(g.thickness),
                     g4(b.speed),
