@@ -489,6 +489,22 @@ pub fn build(c: &Case) -> Result<Setup> {
             }
             fluid_shapes.push(("slick".into(), shape));
         }
+        // A tow ramp shorter than the heave period kicks the boom's heave at the start. Period
+        // estimate: the mass, doubled by the water moving with it (boom-short: 2 s measured,
+        // 1.8 s by this), over the stiffness rho g W.
+        let b = c.boom.as_ref().expect("boom");
+        let stiffness =
+            crate::boom::water_density(c) * -c.physics.gravity[1] * (g.rear_x - g.front_x);
+        let period = std::f64::consts::TAU * (2.0 * g.mass / stiffness).sqrt();
+        if b.heave == "free" && b.speed != 0.0 && b.ramp < period {
+            warnings.push(format!(
+                "boom.ramp = {} s is shorter than the boom's heave period (about {:.1} s: its mass {:.0} kg/m, doubled by the water moving with it, over rho g W = {:.0} N/m2): the start will kick its heave (docs/boom.md, \"Heave of a towed boom\"); a longer ramp (the default is 3 s) avoids it",
+                b.ramp,
+                period,
+                g.mass,
+                stiffness
+            ));
+        }
     }
     for (si, f) in c.geometry.fluid.iter().enumerate() {
         fluid_shapes.push((format!("geometry.fluid[{si}]"), f.clone()));

@@ -281,6 +281,15 @@ fn bad_boom_settings_are_rejected_with_clear_messages() {
     );
     assert_eq!(code, 1, "{out}");
     assert!(out.contains("boom.skirt") && out.contains("angle"), "{out}");
+    // A tow ramp shorter than the boom's heave period is warned about (check still succeeds).
+    let (code, out) = boomsph(&["check", "boom-short", "--set", "boom.ramp=1"], &dir);
+    assert_eq!(code, 0, "{out}");
+    assert!(
+        out.contains("boom.ramp = 1 s is shorter than the boom's heave period"),
+        "{out}"
+    );
+    let (_, out) = boomsph(&["check", "boom-short"], &dir);
+    assert!(!out.contains("heave period"), "{out}");
     // A slick without a boom.
     let text = format!("{GOOD}oil = \"heavy-oil\"\n[slick]\nthickness = 0.01\n");
     let text = text.replacen("dp = 0.05\n", "dp = 0.05\noil = \"heavy-oil\"\n", 1);
