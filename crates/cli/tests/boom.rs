@@ -9,7 +9,7 @@
 //! Tolerances: the tow to rounding; the mean heave of boom A (vertical skirt: no vertical load
 //! from the tow) after the ramp within the 5% of its draft; no fluid particle crossing
 //! the skirt above its tip (any crossing is a leak); no oil behind the skirt. Boom C sinks more
-//! than 5% (13% at this resolution): the test checks that its sinkage is the skirt load's, within
+//! than 5% (11% at this resolution): the test checks that its sinkage is the skirt load's, within
 //! a factor of 2 (the load model takes the pressure difference as uniform over the depth, and the
 //! tow force in this closed tank swings by +-150 N/m with its sloshing over the 2 s averaged).
 
