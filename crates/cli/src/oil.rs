@@ -15,7 +15,7 @@ use std::fmt::Write;
 pub const OIL_HEADER: &str =
     "time_s,step,boom_x_m,boom_z_m,front_x_m,far_edge_x_m,retention_length_m,\
 retained_mass_kg_per_m,oil_mass_kg_per_m,max_thickness_m,max_thickness_x_m,escaped_fraction,\
-escaped_mass_kg_per_m,on_skirt_fraction,shed_fraction,oil_bodies";
+escaped_mass_kg_per_m,on_skirt_fraction,shed_fraction,oil_bodies,gap_m";
 
 /// Column names of slick.csv.
 pub const SLICK_HEADER: &str = "time_s,x_m,thickness_m";
@@ -96,7 +96,7 @@ impl OilProbe {
         };
         let opt = |x: Option<Real>| x.map_or(String::new(), |v| format!("{v:.6e}"));
         let row = format!(
-            "{t:.9e},{step},{:.6e},{:.6e},{:.6e},{},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.6e},{:.6e},{:.6e},{:.6e},{}",
+            "{t:.9e},{step},{:.6e},{:.6e},{:.6e},{},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.6e},{:.6e},{:.6e},{:.6e},{},{}",
             st.center.x,
             st.center.y,
             front.x,
@@ -110,7 +110,8 @@ impl OilProbe {
             m.escaped_mass,
             frac(m.on_skirt_mass),
             frac(m.shed_mass),
-            m.bodies
+            m.bodies,
+            opt(m.gap)
         );
         let mut slick = String::new();
         for (x, th) in thickness_profile(&oil, self.bin) {
@@ -210,7 +211,7 @@ mod tests {
         for (k, (t, rl, e, a, b)) in rows.iter().enumerate() {
             let _ = writeln!(
                 s,
-                "{t},{k},0,0,0,0,{rl},0,1.9,0.02,0,{e},{},{a},{b},1",
+                "{t},{k},0,0,0,0,{rl},0,1.9,0.02,0,{e},{},{a},{b},1,0",
                 e * 1.9
             );
         }

@@ -160,6 +160,17 @@ pub fn report(run: &Path) -> Result<String> {
             o["retention_length_m"].as_f64().unwrap_or(f64::NAN),
             o["retention_length_late_mean_m"].as_f64().unwrap_or(f64::NAN)
         );
+        if let Some(gap) = t
+            .col("gap_m")
+            .and_then(|g| g.last().copied())
+            .filter(|g| *g > 0.0)
+        {
+            let _ = writeln!(
+                md,
+                "- open water between the float's face and the nearest oil at the end: {gap:.3} m ({:.1} dp; oil further off than the cluster radius does not count as retained)",
+                gap / case.dp
+            );
+        }
         let _ = writeln!(
             md,
             "- largest slick thickness: {:.3} m",

@@ -108,6 +108,11 @@ pub struct OilMetrics {
     pub shed_mass: Real,
     /// Number of separate bodies of oil (droplets included).
     pub bodies: usize,
+    /// Open water between the float's front face and the nearest oil not yet escaped (m): the
+    /// face's x less the foremost such particle's centre and dp/2, at least 0; None without oil
+    /// in front of the skirt. A slick held off the float by more than the cluster radius has a
+    /// retention length of 0 and a gap that says how far off it is.
+    pub gap: Option<Real>,
 }
 
 /// Thickness profile: volume per unit length of `oil` in bins of width `bin` (m), as (bin
@@ -150,6 +155,11 @@ pub fn measure(
         0.0
     };
     let front: Vec<OilParticle> = oil.iter().filter(|o| !escaped(o)).copied().collect();
+    m.gap = front
+        .iter()
+        .map(|o| o.pos.x)
+        .reduce(Real::max)
+        .map(|x| (boom.front_x - x - 0.5 * dp).max(0.0));
     let pos: Vec<Vector> = front.iter().map(|o| o.pos).collect();
     let labels = clusters(&pos, radius);
     m.bodies = clusters(&oil.iter().map(|o| o.pos).collect::<Vec<_>>(), radius)
@@ -296,6 +306,11 @@ mod tests {
         let m = measure(&away, &frame(&b), DP, 2.0 * DP, 2.0 * DP);
         assert_eq!(m.retention_length, 0.0);
         assert_eq!(m.far_edge_x, None);
+        // The gap says how far off it is: 5 dp; 0 for the slick against the face.
+        assert!((m.gap.unwrap() - 5.0 * DP).abs() < 1e-12, "{:?}", m.gap);
+        let m = measure(&slick(40, 1), &frame(&b), DP, 2.0 * DP, 2.0 * DP);
+        assert_eq!(m.gap, Some(0.0));
+        assert_eq!(measure(&[], &frame(&b), DP, 2.0 * DP, 2.0 * DP).gap, None);
     }
 
     /// Oil behind the skirt is escaped: 10 of 40 particles give 25%; those below the float's
