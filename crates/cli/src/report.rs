@@ -165,10 +165,16 @@ pub fn report(run: &Path) -> Result<String> {
             .and_then(|g| g.last().copied())
             .filter(|g| *g > 0.0)
         {
+            let held = o["retention_length_m"].as_f64().unwrap_or(0.0) > 0.0;
             let _ = writeln!(
                 md,
-                "- open water between the float's face and the nearest oil at the end: {gap:.3} m ({:.1} dp; oil further off than the cluster radius does not count as retained)",
-                gap / case.dp
+                "- open water between the float's face and the nearest oil at the end: {gap:.3} m ({:.1} dp{})",
+                gap / case.dp,
+                if held {
+                    ""
+                } else {
+                    "; further off than the cluster radius, so not counted as retained"
+                }
             );
         }
         let _ = writeln!(
