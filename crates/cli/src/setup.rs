@@ -962,7 +962,7 @@ pub fn build(c: &Case) -> Result<Setup> {
             sph::neighbors::CellList::min_periodic_width(2.0 * h * (1.0 + sph::solver::CELL_SKIN));
         if w < min_w {
             bail!(
-                "key `domain.periodic_x`: a periodic domain must be at least three cells of 2h (+ skin) wide, {min_w:.4e} m here; domain.max[0] - domain.min[0] = {w:.4e} m"
+                "key `domain.periodic_x`: a periodic domain must be at least three kernel supports 2h (+ skin) wide, {min_w:.4e} m here; domain.max[0] - domain.min[0] = {w:.4e} m"
             );
         }
         let nd = w / dp;
@@ -972,11 +972,12 @@ pub fn build(c: &Case) -> Result<Setup> {
             ));
         }
     }
-    let cells = (domain.size().x / (2.0 * h)).ceil() * (domain.size().y / (2.0 * h)).ceil();
+    // The neighbour search's cells (sph::neighbors), 12 bytes each.
+    let cell = 2.0 * h * (1.0 + sph::solver::CELL_SKIN) / sph::solver::CELL_REACH as Real;
+    let cells = (domain.size().x / cell).ceil() * (domain.size().y / cell).ceil();
     if cells > 2e8 {
         bail!(
-            "key `domain`: {cells:.3e} cells of 2h = {:.4} m: the domain is far too large for dp",
-            2.0 * h
+            "key `domain`: {cells:.3e} neighbour-search cells of {cell:.4} m: the domain is far too large for dp (at most 2e8)"
         );
     }
 

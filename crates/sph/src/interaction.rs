@@ -306,9 +306,10 @@ impl Context<'_> {
             if WALL && !fluid_block {
                 break;
             }
-            // The spans as a small array and a plain loop: one copy of the body (the closure
-            // form is called from seven sites, and LLVM stops inlining it once it is this big).
-            for &sp in self.cells.spans(ix, iz, fluid_block).as_slice() {
+            // A plain loop over the ranges: one copy of the body (a closure would be called
+            // from several sites, and LLVM stops inlining it once it is this big).
+            for k in 0..self.cells.n_spans(ix) {
+                let sp = self.cells.span(ix, iz, fluid_block, k);
                 // z_a - z_b = (offsets within the cells) + (whole rows between them).
                 let row_dz = za + kl.cell * f32x8::splat(sp.drow as f32);
                 let cxs = cxa + f32x8::splat(sp.shift as f32);

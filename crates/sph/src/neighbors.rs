@@ -1,13 +1,16 @@
 //! Neighbour search: a uniform cell list rebuilt by counting sort.
 //!
-//! Cells are squares of side 2h (the kernel support), numbered row by row over the domain. After
-//! [`CellList::rebuild`] the particles of each block (boundary, fluid) are stored in cell order, so
-//! the three cells of one row of a 3x3 neighbourhood are one contiguous index range: a neighbour
-//! query scans three ranges per block. The sort is stable, so the result depends only on the
-//! particles' order and positions, never on the thread count.
+//! Cells are squares of side support / `reach` (the kernel support is 2h), numbered row by row over
+//! the domain. After [`CellList::rebuild`] the particles of each block (boundary, fluid) are stored
+//! in cell order, so the 2 reach + 1 cells of one row of a neighbourhood are one contiguous index
+//! range: a neighbour query scans 2 reach + 1 ranges per block. With reach 1 (cells of side 2h, a
+//! 3x3 neighbourhood) a query's candidates cover 36 h^2 around a support of area 12.6 h^2; with
+//! reach 2 (cells of side h, 5x5) 25 h^2, so about 30% fewer candidates for two more ranges. The
+//! sort is stable, so the result depends only on the particles' order and positions, never on the
+//! thread count.
 //!
 //! Periodic in x: the domain's width is split into a whole number of cells (each at least the
-//! requested size), and the first and last columns are neighbours of each other. A query in an
+//! requested size), and the first and last columns are neighbours of each other. A query near an
 //! edge column then gets two ranges per row, the far one with a column shift that the caller adds
 //! to its own column when it forms r_a - r_b, so that r_ab is the distance to the nearest image.
 
@@ -21,11 +24,13 @@ pub struct CellList {
     pub origin: Vector,
     /// Cell side (m).
     pub cell: Real,
-    /// Cells in x and z.
+    /// Cells in x (the interior and `reach` border columns on each side).
     pub nx: usize,
     /// Cells in z.
     pub nz: usize,
     inv_cell: Real,
+    /// Cells scanned on each side of a query's cell (1 or 2); also the width of the empty border.
+    reach: usize,
     /// Period in x (m) when the domain is periodic in x.
     period_x: Option<Real>,
     /// `bound_start[c]..bound_start[c+1]` are the boundary particles in cell c.
@@ -47,17 +52,20 @@ pub struct Span {
     pub start: usize,
     /// One past the last particle index.
     pub end: usize,
-    /// The query's cell row minus the candidates' row (-1, 0 or 1).
+    /// The query's cell row minus the candidates' row (-reach to reach).
     pub drow: i32,
     /// Columns to add to the query's column when differencing with these candidates (a whole
     /// period's worth of columns for periodic images, else 0).
     pub shift: i32,
 }
 
-/// The candidate ranges of one neighbour query (at most six).
+/// Most ranges of one neighbour query: two per row (periodic edges), five rows.
+const MAX_SPANS: usize = 10;
+
+/// The candidate ranges of one neighbour query (at most ten).
 #[derive(Clone, Copy, Debug)]
 pub struct Spans {
-    items: [Span; 6],
+    items: [Span; MAX_SPANS],
     len: usize,
 }
 
@@ -79,32 +87,44 @@ pub struct OutOfDomain {
 }
 
 impl CellList {
-    /// A grid over `domain` with cells of side at least `cell` (m), plus one empty border cell on
-    /// every side so that a 3x3 neighbourhood never needs clamping. With `periodic_x` the
-    /// domain's width must hold at least three cells (see [`CellList::min_periodic_width`]); the
-    /// cells are then widened so that a whole number of them spans it.
-    pub fn new(domain: Aabb, cell: Real, periodic_x: bool) -> Self {
+    /// A grid over `domain` with cells of side at least `support / reach` (m), so that every
+    /// pair closer than `support` lies within `reach` cells of each other in x and z, plus `reach`
+    /// empty border cells on every side so that a neighbourhood never needs clamping. `reach` is
+    /// 1 or 2. With `periodic_x` the domain's width must be at least
+    /// [`CellList::min_periodic_width`]; the cells are then widened so that a whole number of them
+    /// spans it.
+    pub fn new(domain: Aabb, support: Real, reach: usize, periodic_x: bool) -> Self {
+        assert!(
+            (1..=2).contains(&reach),
+            "cell list reach {reach} is not 1 or 2"
+        );
         let size = domain.size();
+        let cell = support / reach as Real;
         let (cell, period_x) = if periodic_x {
             let cols = ((size.x / cell).floor()).max(1.0);
-            debug_assert!(cols >= 3.0, "periodic domain narrower than three cells");
+            debug_assert!(
+                cols >= (2 * reach + 1) as Real,
+                "periodic domain narrower than 2 reach + 1 cells"
+            );
             (size.x / cols, Some(size.x))
         } else {
             (cell, None)
         };
+        let border = 2 * reach;
         let nx = if periodic_x {
-            (size.x / cell).round() as usize + 2
+            (size.x / cell).round() as usize + border
         } else {
-            ((size.x / cell).ceil() as usize).max(1) + 2
+            ((size.x / cell).ceil() as usize).max(1) + border
         };
-        let nz = ((size.y / cell).ceil() as usize).max(1) + 2;
+        let nz = ((size.y / cell).ceil() as usize).max(1) + border;
         let nc = nx * nz;
         CellList {
-            origin: domain.min - Vector::splat(cell),
+            origin: domain.min - Vector::splat(reach as Real * cell),
             cell,
             nx,
             nz,
             inv_cell: 1.0 / cell,
+            reach,
             period_x,
             bound_start: vec![0; nc + 1],
             fluid_start: vec![0; nc + 1],
@@ -116,10 +136,15 @@ impl CellList {
         }
     }
 
-    /// The narrowest domain (m) that can be periodic in x with cells of side `cell`: three cells,
-    /// so that a particle never meets the same neighbour twice.
-    pub fn min_periodic_width(cell: Real) -> Real {
-        3.0 * cell
+    /// The narrowest domain (m) that can be periodic in x for a kernel support `support`: three
+    /// supports, so that a particle never meets the same neighbour twice (at any reach).
+    pub fn min_periodic_width(support: Real) -> Real {
+        3.0 * support
+    }
+
+    /// Cells scanned on each side of a query's cell.
+    pub fn reach(&self) -> usize {
+        self.reach
     }
 
     /// The period in x (m), if the domain is periodic in x.
@@ -142,7 +167,7 @@ impl CellList {
     pub fn wrap_x(&self, x: Real) -> Real {
         match self.period_x {
             Some(l) => {
-                let lo = self.origin.x + self.cell;
+                let lo = self.origin.x + self.reach as Real * self.cell;
                 let mut w = x - l * ((x - lo) / l).floor();
                 if w >= lo + l || w < lo {
                     w = lo;
@@ -164,12 +189,13 @@ impl CellList {
     pub fn cell_coords(&self, p: Vector) -> Option<(usize, usize)> {
         let fx = (p.x - self.origin.x) * self.inv_cell;
         let fz = (p.y - self.origin.y) * self.inv_cell;
-        // `!(x >= 1)` also rejects NaN.
-        if !(fx >= 1.0 && fz >= 1.0) {
+        let r = self.reach as Real;
+        // `!(x >= r)` also rejects NaN.
+        if !(fx >= r && fz >= r) {
             return None;
         }
         let (ix, iz) = (fx as usize, fz as usize);
-        if ix >= self.nx - 1 || iz >= self.nz - 1 {
+        if ix + self.reach >= self.nx || iz + self.reach >= self.nz {
             return None;
         }
         Some((ix, iz))
@@ -227,59 +253,81 @@ impl CellList {
         &self.perm
     }
 
-    /// The candidate neighbours among `block` particles (boundary or fluid) in the 3x3 cells
-    /// around the interior cell `(ix, iz)`: one contiguous range per row, or two per row for an
-    /// edge column of a periodic grid.
+    /// How many ranges [`CellList::span`] gives for a query in column `ix`: one per row, or two
+    /// per row within `reach` columns of a periodic grid's edge.
     #[inline(always)]
-    pub fn spans(&self, ix: usize, iz: usize, fluid: bool) -> Spans {
-        let mut out = Spans {
-            items: [Span::default(); 6],
-            len: 0,
-        };
-        self.for_each_span(ix, iz, fluid, |sp| {
-            out.items[out.len] = sp;
-            out.len += 1;
-        });
-        out
+    pub fn n_spans(&self, ix: usize) -> usize {
+        let width = 2 * self.reach + 1;
+        if self.period_x.is_some() && (ix < 2 * self.reach || ix + 2 * self.reach >= self.nx) {
+            2 * width
+        } else {
+            width
+        }
     }
 
-    /// Calls `f` with each range of [`CellList::spans`], in the same order, without building the
-    /// list. For small bodies (the DBC wall continuity, the mDBC ghost sums); the fluid loop walks
-    /// `spans` instead, because LLVM does not inline a closure as large as it into the seven call
-    /// sites here.
+    /// Range `k` (below [`CellList::n_spans`]) of the candidate neighbours among `block`
+    /// particles (boundary or fluid) in the cells within `reach` of the interior cell `(ix, iz)`,
+    /// rows from the lowest up; at a periodic edge each row's far images come first.
     #[inline(always)]
-    pub fn for_each_span<F: FnMut(Span)>(&self, ix: usize, iz: usize, fluid: bool, mut f: F) {
+    pub fn span(&self, ix: usize, iz: usize, fluid: bool, k: usize) -> Span {
         let start = if fluid {
             &self.fluid_start
         } else {
             &self.bound_start
         };
-        debug_assert!(ix >= 1 && iz >= 1 && ix + 1 < self.nx && iz + 1 < self.nz);
-        let nx = self.nx;
-        let nxi = nx - 2;
-        let span = |c0: usize, c1: usize, drow: i32, shift: i32| Span {
+        let (nx, r) = (self.nx, self.reach);
+        debug_assert!(ix >= r && iz >= r && ix + r < nx && iz + r < self.nz);
+        let width = 2 * r + 1;
+        let span = |c0: usize, c1: usize, row: usize, shift: i32| Span {
             start: start[c0] as usize,
             end: start[c1] as usize,
-            drow,
+            drow: r as i32 - row as i32,
             shift,
         };
-        if self.period_x.is_none() || (ix != 1 && ix != nxi) {
-            let c = (iz - 1) * nx + ix - 1;
-            f(span(c, c + 3, 1, 0));
-            f(span(c + nx, c + nx + 3, 0, 0));
-            f(span(c + 2 * nx, c + 2 * nx + 3, -1, 0));
-            return;
+        if self.period_x.is_none() || (ix >= 2 * r && ix + 2 * r < nx) {
+            let c = (iz - r + k) * nx + ix - r;
+            return span(c, c + width, k, 0);
         }
-        for k in 0..3 {
-            let base = (iz - 1 + k) * nx;
-            let drow = 1 - k as i32;
-            if ix == 1 {
-                f(span(base + nxi, base + nxi + 1, drow, nxi as i32));
-                f(span(base + 1, base + 3, drow, 0));
+        // Interior columns r..r + nxi; j, the query's interior column; its neighbourhood
+        // j - r..=j + r, wrapped.
+        let nxi = nx - 2 * r;
+        let (row, far) = (k / 2, k & 1 == 0);
+        let base = (iz - r + row) * nx + r;
+        let (j, n) = (ix - r, nxi);
+        if j < r {
+            // Wraps on the left: the last columns' images, then columns 0..=j + r.
+            if far {
+                span(base + j + n - r, base + n, row, nxi as i32)
             } else {
-                f(span(base + nxi - 1, base + nxi + 1, drow, 0));
-                f(span(base + 1, base + 2, drow, -(nxi as i32)));
+                span(base, base + j + r + 1, row, 0)
             }
+        } else if far {
+            // Wraps on the right: columns j - r.., then the first columns' images.
+            span(base + j - r, base + n, row, 0)
+        } else {
+            span(base, base + j + r + 1 - n, row, -(nxi as i32))
+        }
+    }
+
+    /// The ranges [`CellList::span`] gives for the query at `(ix, iz)`, as a small array.
+    #[inline(always)]
+    pub fn spans(&self, ix: usize, iz: usize, fluid: bool) -> Spans {
+        let mut out = Spans {
+            items: [Span::default(); MAX_SPANS],
+            len: self.n_spans(ix),
+        };
+        for k in 0..out.len {
+            out.items[k] = self.span(ix, iz, fluid, k);
+        }
+        out
+    }
+
+    /// Calls `f` with each range of [`CellList::span`], in order, for small loop bodies (the
+    /// DBC wall continuity, the mDBC ghost sums).
+    #[inline(always)]
+    pub fn for_each_span<F: FnMut(Span)>(&self, ix: usize, iz: usize, fluid: bool, mut f: F) {
+        for k in 0..self.n_spans(ix) {
+            f(self.span(ix, iz, fluid, k));
         }
     }
 
@@ -313,9 +361,16 @@ mod tests {
         }
     }
 
-    /// Every pair closer than the cell size is found by the 3x3 scan, compared with brute force.
+    /// Every pair closer than the support is found by the scan, at reach 1 and 2, compared with
+    /// brute force.
     #[test]
     fn finds_all_pairs_within_support() {
+        for reach in [1, 2] {
+            finds_all_pairs(reach);
+        }
+    }
+
+    fn finds_all_pairs(reach: usize) {
         let mut bound = vec![];
         let mut fluid = vec![];
         let mut s: u64 = 12345;
@@ -339,7 +394,13 @@ mod tests {
         }
         let mut p = Particles::new(&bound, &fluid);
         let cell = 0.1;
-        let mut cl = CellList::new(Aabb::new(Vector::ZERO, Vector::new(2.0, 1.0)), cell, false);
+        let mut cl = CellList::new(
+            Aabb::new(Vector::ZERO, Vector::new(2.0, 1.0)),
+            cell,
+            reach,
+            false,
+        );
+        assert_eq!(cl.spans(5, 5, true).as_slice().len(), 2 * reach + 1);
         cl.rebuild(&mut p).unwrap();
         assert_eq!(p.n_bound, bound.len());
         assert!(p.kind[..p.n_bound].iter().all(|&k| k == Kind::Wall));
@@ -370,9 +431,16 @@ mod tests {
     }
 
     /// Periodic in x: the spans, with their column shifts, find exactly the pairs whose nearest
-    /// periodic image is closer than a cell, compared with brute force; wrap_x lands in range.
+    /// periodic image is closer than the support, at reach 1 and 2, compared with brute force;
+    /// wrap_x lands in range.
     #[test]
     fn periodic_spans_find_nearest_images() {
+        for reach in [1, 2] {
+            periodic_spans(reach);
+        }
+    }
+
+    fn periodic_spans(reach: usize) {
         let mut s: u64 = 99;
         let mut rnd = || {
             s = s
@@ -382,8 +450,9 @@ mod tests {
         };
         let fluid: Vec<ParticleInit> = (0..400).map(|_| init(rnd(), rnd(), Kind::Fluid)).collect();
         let mut p = Particles::new(&[], &fluid);
-        let mut cl = CellList::new(Aabb::new(Vector::ZERO, Vector::ONE), 0.15, true);
-        assert!((cl.cell - 1.0 / 6.0).abs() < 1e-12);
+        let support = 0.3;
+        let mut cl = CellList::new(Aabb::new(Vector::ZERO, Vector::ONE), support, reach, true);
+        assert!((cl.cell - 1.0 / (3 * reach) as Real).abs() < 1e-12);
         cl.rebuild(&mut p).unwrap();
         let l = cl.period_x().unwrap();
         for a in 0..p.len() {
@@ -392,7 +461,7 @@ mod tests {
             for sp in cl.spans(ix, iz, true).as_slice() {
                 for b in sp.start..sp.end {
                     let d = p.pos[a] - p.pos[b] + Vector::new(sp.shift as Real * cl.cell, 0.0);
-                    if d.length() < cl.cell {
+                    if d.length() < support {
                         assert!((d - cl.min_image(p.pos[a] - p.pos[b])).length() < 1e-12);
                         found.push(b);
                     }
@@ -400,7 +469,7 @@ mod tests {
             }
             found.sort();
             let brute: Vec<usize> = (0..p.len())
-                .filter(|&b| cl.min_image(p.pos[a] - p.pos[b]).length() < cl.cell)
+                .filter(|&b| cl.min_image(p.pos[a] - p.pos[b]).length() < support)
                 .collect();
             assert_eq!(found, brute, "particle {a}");
         }

@@ -50,7 +50,7 @@ pub fn relax(
     let fl: Vec<ParticleInit> = fluid.iter().map(|p| init(*p, Kind::Fluid)).collect();
     let mut parts = Particles::new(&bound, &fl);
     let start: Vec<Vector> = fluid.to_vec();
-    let mut cells = CellList::new(domain, kernel.support(), false);
+    let mut cells = CellList::new(domain, kernel.support(), crate::solver::CELL_REACH, false);
     let v0 = dp * dp;
     let max_shift = MAX_SHIFT_DP * dp;
     for _ in 0..iterations {

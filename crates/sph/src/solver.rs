@@ -24,6 +24,10 @@ use std::time::{Duration, Instant};
 /// displacement for which the predictor's sort stays valid at the corrector.
 pub const CELL_SKIN: Real = 0.025;
 
+/// Cells scanned on each side of a particle's cell by the neighbour search: cells of side
+/// h (1 + CELL_SKIN), a 5x5 neighbourhood (see [`crate::neighbors`]).
+pub const CELL_REACH: usize = 2;
+
 /// How close (in dp) a body particle may come to a fixed wall face: 1.5 dp leaves one particle
 /// spacing between the body's face (dp/2 outside its particles) and the wall's, room for one row
 /// of fluid particles at their natural spacing. Closer, the fluid trapped in the gap has nowhere
@@ -217,6 +221,7 @@ impl Solver {
         let cells = CellList::new(
             config.domain,
             kernel.support() + 2.0 * CELL_SKIN * config.h,
+            CELL_REACH,
             config.periodic_x,
         );
         let g = config.gravity.length();
@@ -421,9 +426,9 @@ impl Solver {
         }
         self.timers.integrate += t0.elapsed();
 
-        // Corrector: rates at n + 1/2. The cells are 2h + 2 CELL_SKIN h wide, so the predictor's
-        // sort still finds every pair closer than 2h while no particle has moved more than
-        // CELL_SKIN h since; at CFL 0.2 a half step moves a particle at most 0.01 h. Otherwise
+        // Corrector: rates at n + 1/2. The cells are h + CELL_SKIN h wide and scanned two deep,
+        // so the predictor's sort still finds every pair closer than 2h while no particle has
+        // moved more than CELL_SKIN h since; at CFL 0.2 a half step moves a particle at most 0.01 h. Otherwise
         // (a larger CFL, a violent flow) the particles are sorted again.
         let t0 = Instant::now();
         let moved = self
