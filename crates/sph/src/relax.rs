@@ -5,10 +5,13 @@
 //! Each iteration shifts every fluid particle down the gradient of the particle concentration
 //! C_a = sum_b dp^2 W_ab (over fluid and boundary particles; about 1 inside a regular lattice):
 //! dr_a = -D h^2 grad C_a, limited to 0.05 dp (the shifting of Lind, Xu, Stansby and Rogers 2012,
-//! used here as a packing step with the walls fixed). Near a free surface (C_a < 0.9) only the
-//! part of the shift along the surface is kept, so the fluid neither spreads upward nor leaves its
-//! free surface. A particle drifts toward where particles are sparse: a gap next to a wall closes
-//! until the spacing across it is the spacing within the fluid.
+//! used here as a packing step with the walls fixed). The caller freezes the particles near a free
+//! surface (they count in C but do not move), so the fluid does not spread upward. A particle
+//! drifts toward where particles are sparse: a gap next to a wall closes until the spacing across
+//! it is the spacing within the fluid. No particle moves more than [`MAX_TOTAL_DP`] dp from where
+//! it started: the misfit relaxation is for is less than a spacing, and without the bound a
+//! particle squeezed under a body's corner drifted through the frozen rows and out of the free
+//! surface (0.55 m at dp = 0.06 m under the boom's float, found in 2026-12).
 
 use crate::kernel::Wendland;
 use crate::math::{Aabb, Real, Vector};
@@ -19,6 +22,8 @@ use crate::particles::{Kind, ParticleInit, Particles};
 pub const SHIFT_COEF: Real = 0.5;
 /// Largest shift per iteration, in dp.
 pub const MAX_SHIFT_DP: Real = 0.05;
+/// Largest total displacement of a particle from its starting position, in dp.
+pub const MAX_TOTAL_DP: Real = 0.5;
 
 /// Relaxes the fluid positions `fluid` (m) against fixed boundary particles `walls` (m) for
 /// `iterations` iterations with smoothing length `h` and spacing `dp` (m), inside `domain`;
@@ -53,6 +58,7 @@ pub fn relax(
     let mut cells = CellList::new(domain, kernel.support(), crate::solver::CELL_REACH, false);
     let v0 = dp * dp;
     let max_shift = MAX_SHIFT_DP * dp;
+    let max_total = MAX_TOTAL_DP * dp;
     for _ in 0..iterations {
         if cells.rebuild(&mut parts).is_err() {
             break;
@@ -89,7 +95,12 @@ pub fn relax(
             .collect();
         for (k, s) in shifts.iter().enumerate() {
             let i = nb + k;
-            let p = parts.pos[i] + *s;
+            let mut p = parts.pos[i] + *s;
+            let o = start[parts.id[i] as usize - nb];
+            let d = p - o;
+            if d.length() > max_total {
+                p = o + d * (max_total / d.length());
+            }
             if domain.contains(p) {
                 parts.pos[i] = p;
             }
@@ -142,6 +153,7 @@ mod tests {
         }
         let dom = Aabb::new(Vector::new(-0.1, -0.1), Vector::new(0.5, 0.4));
         let before: Real = fluid.iter().filter(|p| p.y < 0.015).map(|p| p.y).sum();
+        let start = fluid.clone();
         let frozen: Vec<bool> = fluid.iter().map(|p| p.y > 0.2 - 2.0 * h).collect();
         relax(&mut fluid, &frozen, &walls, dom, h, dp, 200);
         let bottom: Vec<&Vector> = fluid.iter().filter(|p| p.y < 0.015).collect();
@@ -151,11 +163,71 @@ mod tests {
             "bottom row at {mean}"
         );
         assert!(fluid.iter().all(|p| p.y > 0.0 && p.x > 0.0 && p.x < 0.4));
+        assert!(fluid
+            .iter()
+            .zip(&start)
+            .all(|(p, o)| (*p - *o).length() <= MAX_TOTAL_DP * dp * (1.0 + 1e-12)));
         // The frozen top rows did not move.
         assert!(fluid
             .iter()
             .zip(&frozen)
             .filter(|(_, f)| **f)
             .all(|(p, _)| ((p.y / dp).round() - p.y / dp).abs() < 1e-9));
+    }
+
+    /// A floating body's front face with a slot of sparse fluid in front of it and a gap under
+    /// it (the lattice's column next to the face and its row at the bottom face left out, as the
+    /// set-up leaves out points closer than dp/2 to a face): no particle is pushed out of the free
+    /// surface, and none moves more than MAX_TOTAL_DP dp. Before the bound, particles from under
+    /// the corner climbed the slot and left the surface by several dp.
+    #[test]
+    fn nothing_leaves_the_surface_beside_a_float() {
+        let dp = 0.06;
+        let h = 1.2 * 2f64.sqrt() * dp;
+        let top = 0.6;
+        // The float: x in [0.65, 0.95], z in [0.45, 0.75], a lattice centred in it.
+        let (x0, x1, z0, z1) = (0.65, 0.95, 0.45, 0.75);
+        let mut walls = vec![];
+        for i in 0..5 {
+            for j in 0..5 {
+                walls.push(Vector::new(
+                    x0 + (i as Real + 0.5) * dp,
+                    z0 + (j as Real + 0.5) * dp,
+                ));
+            }
+        }
+        // A floor.
+        for i in -3..30 {
+            for k in 0..3 {
+                walls.push(Vector::new((i as Real + 0.5) * dp, -(k as Real + 0.5) * dp));
+            }
+        }
+        let near_float = |p: Vector| {
+            p.x > x0 - 0.5 * dp && p.x < x1 + 0.5 * dp && p.y > z0 - 0.5 * dp && p.y < z1
+        };
+        let mut fluid = vec![];
+        for i in 0..27 {
+            for j in 0..10 {
+                let p = Vector::new((i as Real + 0.5) * dp, top - (j as Real + 0.5) * dp);
+                if !near_float(p) {
+                    fluid.push(p);
+                }
+            }
+        }
+        let start = fluid.clone();
+        let frozen: Vec<bool> = fluid.iter().map(|p| p.y > top - 2.0 * h).collect();
+        let dom = Aabb::new(Vector::new(-0.5, -0.5), Vector::new(2.0, 1.5));
+        relax(&mut fluid, &frozen, &walls, dom, h, dp, 200);
+        let highest = fluid
+            .iter()
+            .map(|p| p.y)
+            .fold(Real::NEG_INFINITY, Real::max);
+        assert!(highest < top, "a particle left the surface: z = {highest}");
+        let moved = fluid
+            .iter()
+            .zip(&start)
+            .map(|(p, o)| (*p - *o).length())
+            .fold(0.0, Real::max);
+        assert!(moved <= MAX_TOTAL_DP * dp * (1.0 + 1e-12), "moved {moved}");
     }
 }
