@@ -41,6 +41,8 @@ pub struct CellList {
     pub cell_of: Vec<u32>,
     counts: Vec<u32>,
     cell_buf: Vec<u32>,
+    /// The boundary block's size when it was last sorted (None before the first rebuild).
+    bound_sorted: Option<usize>,
     perm: Vec<u32>,
     scratch: PermuteScratch,
 }
@@ -131,6 +133,7 @@ impl CellList {
             cell_of: Vec::new(),
             counts: vec![0; nc + 1],
             cell_buf: Vec::new(),
+            bound_sorted: None,
             perm: Vec::new(),
             scratch: PermuteScratch::default(),
         }
@@ -206,10 +209,12 @@ impl CellList {
     pub fn rebuild(&mut self, p: &mut Particles) -> Result<(), OutOfDomain> {
         let n = p.len();
         let nb = p.n_bound;
-        self.cell_of.resize(n, 0);
+        // The new cells go to cell_buf first, so that the boundary block's can be compared with
+        // the cells it was sorted by.
+        self.cell_buf.resize(n, 0);
         for i in 0..n {
             match self.cell_coords(p.pos[i]) {
-                Some((ix, iz)) => self.cell_of[i] = (iz * self.nx + ix) as u32,
+                Some((ix, iz)) => self.cell_buf[i] = (iz * self.nx + ix) as u32,
                 None => {
                     return Err(OutOfDomain {
                         index: i,
@@ -218,10 +223,22 @@ impl CellList {
                 }
             }
         }
+        // Fixed walls never change cells: their block is then still sorted, and its counting
+        // sort (two passes over every cell, most of the rebuild at fine resolution) is skipped.
+        let bound_unchanged = self.bound_sorted == Some(nb)
+            && self.cell_of.len() >= nb
+            && self.cell_of[..nb] == self.cell_buf[..nb];
+        std::mem::swap(&mut self.cell_of, &mut self.cell_buf);
         self.perm.resize(n, 0);
         let nc = self.n_cells();
         for (range, is_bound) in [(0..nb, true), (nb..n, false)] {
-            self.counts.iter_mut().for_each(|c| *c = 0);
+            if is_bound && bound_unchanged {
+                for (k, q) in self.perm[..nb].iter_mut().enumerate() {
+                    *q = k as u32;
+                }
+                continue;
+            }
+            self.counts.fill(0);
             for i in range.clone() {
                 self.counts[self.cell_of[i] as usize + 1] += 1;
             }
@@ -230,18 +247,20 @@ impl CellList {
             } else {
                 &mut self.fluid_start
             };
+            // Prefix sums; counts[c] becomes the running insertion offset of cell c (its
+            // histogram entry was read one iteration earlier).
             start[0] = range.start as u32;
             for c in 0..nc {
                 start[c + 1] = start[c] + self.counts[c + 1];
+                self.counts[c] = start[c];
             }
-            // Reuse counts as the running insertion offset.
-            self.counts[..nc].copy_from_slice(&start[..nc]);
             for i in range {
                 let c = self.cell_of[i] as usize;
                 self.perm[self.counts[c] as usize] = i as u32;
                 self.counts[c] += 1;
             }
         }
+        self.bound_sorted = Some(nb);
         p.permute(&self.perm, &mut self.scratch);
         permute_vec(&mut self.cell_of, &self.perm, &mut self.cell_buf);
         Ok(())
@@ -404,25 +423,41 @@ mod tests {
         cl.rebuild(&mut p).unwrap();
         assert_eq!(p.n_bound, bound.len());
         assert!(p.kind[..p.n_bound].iter().all(|&k| k == Kind::Wall));
-        for a in 0..p.len() {
-            let (ix, iz) = cl.coords_of(a);
-            let mut found = vec![];
-            for fl in [false, true] {
-                for sp in cl.spans(ix, iz, fl).as_slice() {
-                    assert_eq!(sp.shift, 0);
-                    for b in sp.start..sp.end {
-                        if (p.pos[a] - p.pos[b]).length() < cell {
-                            found.push(b);
+        let check = |cl: &CellList, p: &Particles| {
+            for a in 0..p.len() {
+                let (ix, iz) = cl.coords_of(a);
+                let mut found = vec![];
+                for fl in [false, true] {
+                    for sp in cl.spans(ix, iz, fl).as_slice() {
+                        assert_eq!(sp.shift, 0);
+                        for b in sp.start..sp.end {
+                            if (p.pos[a] - p.pos[b]).length() < cell {
+                                found.push(b);
+                            }
                         }
                     }
                 }
+                found.sort();
+                let brute: Vec<usize> = (0..p.len())
+                    .filter(|&b| (p.pos[a] - p.pos[b]).length() < cell)
+                    .collect();
+                assert_eq!(found, brute);
             }
-            found.sort();
-            let brute: Vec<usize> = (0..p.len())
-                .filter(|&b| (p.pos[a] - p.pos[b]).length() < cell)
-                .collect();
-            assert_eq!(found, brute);
+        };
+        check(&cl, &p);
+        // Fluid moves, walls stay (their block's sort is skipped), then a wall particle moves.
+        for i in p.n_bound..p.len() {
+            p.pos[i].x = (p.pos[i].x + 0.37) % 2.0;
         }
+        cl.rebuild(&mut p).unwrap();
+        assert!(cl.perm()[..p.n_bound]
+            .iter()
+            .enumerate()
+            .all(|(k, &q)| q as usize == k));
+        check(&cl, &p);
+        p.pos[0] = Vector::new(1.95, 0.05);
+        cl.rebuild(&mut p).unwrap();
+        check(&cl, &p);
         // Outside the grid: an error, not a panic.
         p.pos[3] = Vector::new(5.0, 0.5);
         assert!(cl.rebuild(&mut p).is_err());
