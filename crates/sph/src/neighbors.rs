@@ -286,7 +286,9 @@ impl CellList {
 
     /// Range `k` (below [`CellList::n_spans`]) of the candidate neighbours among `block`
     /// particles (boundary or fluid) in the cells within `reach` of the interior cell `(ix, iz)`,
-    /// rows from the lowest up; at a periodic edge each row's far images come first.
+    /// rows from the lowest up; at a periodic edge two ranges per row, in x order across the wrap
+    /// (at the left edge the images of the last columns first, at the right edge those of the
+    /// first columns last).
     #[inline(always)]
     pub fn span(&self, ix: usize, iz: usize, fluid: bool, k: usize) -> Span {
         let start = if fluid {
@@ -310,17 +312,17 @@ impl CellList {
         // Interior columns r..r + nxi; j, the query's interior column; its neighbourhood
         // j - r..=j + r, wrapped.
         let nxi = nx - 2 * r;
-        let (row, far) = (k / 2, k & 1 == 0);
+        let (row, first) = (k / 2, k & 1 == 0);
         let base = (iz - r + row) * nx + r;
         let (j, n) = (ix - r, nxi);
         if j < r {
             // Wraps on the left: the last columns' images, then columns 0..=j + r.
-            if far {
+            if first {
                 span(base + j + n - r, base + n, row, nxi as i32)
             } else {
                 span(base, base + j + r + 1, row, 0)
             }
-        } else if far {
+        } else if first {
             // Wraps on the right: columns j - r.., then the first columns' images.
             span(base + j - r, base + n, row, 0)
         } else {
