@@ -178,6 +178,7 @@ pub fn render(run: &Path, opts: &RenderOptions) -> Result<PathBuf> {
     let picked: Vec<&(f64, PathBuf)> = frames.iter().step_by(opts.every).collect();
     let mut gif_frames: Vec<Vec<u8>> = Vec::new();
     let mut size = (0u32, 0u32);
+    let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
     for (k, (t, path)) in picked.iter().enumerate() {
         let f = read_vtp(path)?;
         let bounds = match sc.window {
@@ -203,9 +204,15 @@ pub fn render(run: &Path, opts: &RenderOptions) -> Result<PathBuf> {
         if opts.gif {
             gif_frames.push(buf);
         }
-        eprint!("\rrendered {}/{}", k + 1, picked.len());
+        if tty {
+            eprint!("\rrendered {}/{}", k + 1, picked.len());
+        }
     }
-    eprintln!();
+    if tty {
+        eprintln!();
+    } else {
+        eprintln!("rendered {} frames", picked.len());
+    }
     if opts.gif {
         let delay = if picked.len() > 1 {
             ((picked[1].0 - picked[0].0) * 100.0)
