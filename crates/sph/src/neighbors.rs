@@ -145,11 +145,6 @@ impl CellList {
         3.0 * support
     }
 
-    /// Cells scanned on each side of a query's cell.
-    pub fn reach(&self) -> usize {
-        self.reach
-    }
-
     /// The period in x (m), if the domain is periodic in x.
     pub fn period_x(&self) -> Option<Real> {
         self.period_x
