@@ -29,7 +29,8 @@ fn periodic_runs_agree_bit_for_bit() {
     threads_agree(&c, "periodic");
 }
 
-/// Two liquids, one of them HBP (viscosities that follow the shear, carried between steps).
+/// Two liquids, one of them HBP (shear-thickening with a yield stress: a pair viscosity and a
+/// yield stress that follow the shear, both carried between steps).
 fn coarse_two_phase(end: f64) -> boomsph::case::Case {
     common::builtin(
         "lock-exchange",
@@ -39,6 +40,7 @@ fn coarse_two_phase(end: f64) -> boomsph::case::Case {
             "time.output=0.01",
             "fluids.lighter.tau_y=0.05",
             "fluids.lighter.m=20",
+            "fluids.lighter.n=1.2",
         ],
     )
 }

@@ -87,6 +87,32 @@ fn power_law_channel_flows_match_the_analytic_profiles() {
     }
 }
 
+/// Validation 3, the Bingham channel (HBP, n = 1, m = 1e4 s, plug of half the gap) at CI
+/// resolution, 20 particles across, against the analytic steady profile. Tolerances (the
+/// issue's): RMS error under 3% of the plug speed, both plug edges within 1 dp of the analytic
+/// ones. Before the yield part of the stress entered as a stress tensor (it was in the pair
+/// viscosity) this gave 5.9% and 2.5 dp (docs/validation.md section 12); full resolution runs
+/// in `boomsph validate channel`.
+#[test]
+fn bingham_channel_holds_its_plug() {
+    let c = common::builtin("channel", &["dp=5e-5"]);
+    let dir = common::run_dir("channel_bingham_20");
+    let k = boomsph::validate::channel(&c, &dir, "bingham").unwrap();
+    assert!(
+        k.l2 < 0.03 * k.peak,
+        "L2 {:.3e} m/s, peak {:.3e} m/s",
+        k.l2,
+        k.peak
+    );
+    let ((lo, hi), (elo, ehi)) = k.plug.expect("a plug");
+    let off = (lo - elo).abs().max((hi - ehi).abs()) / k.dp;
+    assert!(
+        off <= 1.0,
+        "plug {lo:.4e}..{hi:.4e} m, analytic {elo:.4e}..{ehi:.4e} m: {off:.2} dp"
+    );
+    assert!(k.drift < 0.01, "not steady, drift {}", k.drift);
+}
+
 /// The analytic Herschel-Bulkley channel profile: Newtonian parabola, the power-law peak, and a
 /// Bingham plug of the right width.
 #[test]

@@ -17,7 +17,7 @@ use crate::boundary::mdbc::{BoundaryState, GhostSums};
 use crate::boundary::WallModel;
 use crate::eos::Phase;
 use crate::forces::{continuity, diffusion, pressure, sps, viscosity};
-use crate::math::{Real, Tensor, Vector};
+use crate::math::{Real, SymTensor, Tensor, Vector};
 use crate::neighbors::CellList;
 use crate::particles::Particles;
 use rayon::prelude::*;
@@ -130,6 +130,16 @@ impl Packed {
         self.vz[i] = b.v_continuity.y as f32;
         self.wvx[i] = b.v_viscous.x as f32;
         self.wvz[i] = b.v_viscous.y as f32;
+    }
+
+    /// Overwrites the boundary particles' packed stresses with `taus`, one per boundary particle,
+    /// given as tau/rho^2 (m^5 kg^-1 s^-2), the form the SPS term stores.
+    pub fn set_boundary_stress(&mut self, taus: &[SymTensor]) {
+        for (i, t) in taus.iter().enumerate() {
+            self.txx[i] = t.xx as f32;
+            self.txz[i] = t.xz as f32;
+            self.tzz[i] = t.zz as f32;
+        }
     }
 
     /// r_a - r_b for the eight candidates from `j`: the offsets within the cells plus the whole
@@ -472,6 +482,56 @@ impl Context<'_> {
         Rates {
             drho: pk.rho[a] as Real * div.reduce_add() as Real,
             ..Rates::default()
+        }
+    }
+
+    /// The Shepard average sum_f V_f W tau_f / sum_f V_f W of the fluid's packed stresses at the
+    /// point `g` (m); zero where no fluid particle is within the support.
+    pub fn shepard_stress(&self, g: Vector) -> SymTensor {
+        let cells = self.cells;
+        let g = Vector::new(cells.wrap_x(g.x), g.y);
+        let Some((ix, iz)) = cells.cell_coords(g) else {
+            return SymTensor::ZERO;
+        };
+        let pk = self.packed;
+        let kl = KernelLanes::new(self.h, cells.cell);
+        let c = cells.cell;
+        let xa = f32x8::splat((g.x - (cells.origin.x + ix as Real * c)) as f32);
+        let za = f32x8::splat((g.y - (cells.origin.y + iz as Real * c)) as f32);
+        let cxa = f32x8::splat(ix as f32);
+        let zero = f32x8::ZERO;
+        let (mut sw, mut sxx, mut sxz, mut szz) = (zero, zero, zero, zero);
+        let two_inv_h = f32x8::splat((2.0 / self.h) as f32);
+        cells.for_each_span(ix, iz, true, |sp| {
+            let row_dz = za + kl.cell * f32x8::splat(sp.drow as f32);
+            let cxs = cxa + f32x8::splat(sp.shift as f32);
+            let mut j = sp.start;
+            while j < sp.end {
+                let (dx, dz) = pk.r_ab(xa, cxs, row_dz, kl.cell, j);
+                let r2 = dx * dx + dz * dz;
+                let (_, inside) = kl.f(r2, sp.end - j);
+                let r = r2.sqrt();
+                let t = (f32x8::ONE - r * kl.half_inv_h).fast_max(zero);
+                let t2 = t * t;
+                let w = inside.select(
+                    load(&pk.vol, j) * t2 * t2 * (f32x8::ONE + r * two_inv_h),
+                    zero,
+                );
+                sw += w;
+                sxx += w * load(&pk.txx, j);
+                sxz += w * load(&pk.txz, j);
+                szz += w * load(&pk.tzz, j);
+                j += 8;
+            }
+        });
+        let w = sw.reduce_add() as Real;
+        if w <= 0.0 {
+            return SymTensor::ZERO;
+        }
+        SymTensor {
+            xx: sxx.reduce_add() as Real / w,
+            xz: sxz.reduce_add() as Real / w,
+            zz: szz.reduce_add() as Real / w,
         }
     }
 

@@ -10,7 +10,7 @@
 //! At zero shear the yield term tends to m tau_y; the power-law term of a shear-thinning fluid
 //! (n < 1) diverges there, so every rheology carries a cap `eta_max` on eta_app.
 
-use crate::math::{Real, Tensor};
+use crate::math::{Real, SymTensor, Tensor};
 
 /// Herschel-Bulkley-Papanastasiou parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,6 +52,20 @@ impl Hbp {
         };
         (power + self.tau_y * yield_factor).min(self.eta_max)
     }
+
+    /// eta_app split into (power-law part, yield part) (Pa s), both at shear rate `gd` (1/s):
+    /// the first is mu |gamma_dot|^(n-1) capped at `eta_max`, the second the rest of the capped
+    /// eta_app, so that the two add up to [`Hbp::eta`]. The momentum equation takes the first
+    /// through the pair viscosity and the second through the stress tensor (docs/physics.md).
+    pub fn split(&self, gd: Real) -> (Real, Real) {
+        let total = self.eta(gd);
+        let power = Hbp {
+            tau_y: 0.0,
+            ..*self
+        }
+        .eta(gd);
+        (power, (total - power).max(0.0))
+    }
 }
 
 /// How a phase's viscous stress depends on its strain rate.
@@ -79,6 +93,36 @@ impl Rheology {
             Rheology::Newtonian { nu } => *nu,
             Rheology::Hbp(h) => h.eta(gd) / rho0,
         }
+    }
+
+    /// The apparent kinematic viscosity at shear rate `gd` (1/s) for reference density `rho0`
+    /// (kg/m^3) split as [`Hbp::split`]: (pair part, yield part) (m^2/s); Newtonian: (nu, 0).
+    pub fn nu_split(&self, gd: Real, rho0: Real) -> (Real, Real) {
+        match self {
+            Rheology::Newtonian { nu } => (*nu, 0.0),
+            Rheology::Hbp(h) => {
+                let (p, y) = h.split(gd);
+                (p / rho0, y / rho0)
+            }
+        }
+    }
+
+    /// True for a yield stress above zero.
+    pub fn has_yield_stress(&self) -> bool {
+        matches!(self, Rheology::Hbp(h) if h.tau_y > 0.0)
+    }
+}
+
+/// The viscous stress 2 eta D' (Pa) of a 2D velocity gradient `g` (1/s) at dynamic viscosity
+/// `eta` (Pa s), D' = D - tr(D)/2 I the deviatoric strain rate; in simple shear du/dz = G its
+/// xz component is eta G.
+pub fn deviatoric_stress(g: Tensor, eta: Real) -> SymTensor {
+    let d = g.sym();
+    let half_tr = 0.5 * (d.xx + d.zz);
+    SymTensor {
+        xx: 2.0 * eta * (d.xx - half_tr),
+        xz: 2.0 * eta * d.xz,
+        zz: 2.0 * eta * (d.zz - half_tr),
     }
 }
 
@@ -168,6 +212,52 @@ mod tests {
         assert!(thin.eta(1.0) < 7.0);
         assert_eq!(hbp(0.3, 1.5, 1.0, 10.0).eta(0.0), 10.0);
         assert_eq!(hbp(0.3, 1.5, 0.0, 10.0).eta(0.0), 0.0);
+    }
+
+    /// The split adds up to eta_app; its yield part vanishes without a yield stress and is
+    /// tau_y (1 - exp(-m g)) / g below the cap; the cap is taken from the yield part.
+    #[test]
+    fn split_adds_up() {
+        let f = hbp(0.05, 0.7, 2.0, 300.0);
+        for g in [1e-6, 1e-3, 0.1, 1.0, 50.0] {
+            let (p, y) = f.split(g);
+            assert!((p + y - f.eta(g)).abs() <= 1e-12 * f.eta(g), "{g}");
+        }
+        let (p, y) = f.split(0.1);
+        assert!((p - 0.05 * 0.1f64.powf(-0.3)).abs() < 1e-12);
+        assert!((y - 2.0 * (1.0 - (-30.0f64).exp()) / 0.1).abs() < 1e-9);
+        assert_eq!(hbp(0.05, 0.7, 0.0, 300.0).split(0.1).1, 0.0);
+        let capped = Hbp {
+            eta_max: 1.0,
+            ..hbp(1e-3, 1.0, 2.0, 300.0)
+        };
+        assert_eq!(capped.split(0.0), (1e-3, 1.0 - 1e-3));
+        let r = Rheology::Hbp(f);
+        let (np, ny) = r.nu_split(0.1, 1000.0);
+        assert!((np + ny - r.nu(0.1, 1000.0)).abs() < 1e-15);
+        assert!(r.has_yield_stress());
+        assert_eq!(
+            Rheology::Newtonian { nu: 1e-6 }.nu_split(3.0, 1000.0),
+            (1e-6, 0.0)
+        );
+    }
+
+    /// 2 eta D': in simple shear du/dz = G the xz stress is eta G and the normal stresses vanish;
+    /// an expansion gives none.
+    #[test]
+    fn deviatoric_stress_of_simple_shear() {
+        let g = Tensor {
+            xz: 3.0,
+            ..Tensor::ZERO
+        };
+        let t = deviatoric_stress(g, 0.5);
+        assert_eq!((t.xx, t.xz, t.zz), (0.0, 1.5, 0.0));
+        let e = Tensor {
+            xx: 2.0,
+            zz: 2.0,
+            ..Tensor::ZERO
+        };
+        assert_eq!(deviatoric_stress(e, 0.5), SymTensor::ZERO);
     }
 
     /// Simple shear gives G; a pure expansion (trace only) gives no shear; pure strain

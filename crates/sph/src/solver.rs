@@ -13,7 +13,7 @@ use crate::forces::{sps, DensityDiffusion, Viscosity};
 use crate::integrate::{self, corrector_density, StepLimits, TimeStepControl};
 use crate::interaction::{self, Context, Packed, PhaseConst, Rates};
 use crate::kernel::Wendland;
-use crate::math::{Aabb, Real, Vector};
+use crate::math::{Aabb, Real, SymTensor, Vector};
 use crate::neighbors::CellList;
 use crate::particles::{permute_vec, Particles};
 use crate::rheology;
@@ -182,6 +182,9 @@ pub struct Solver {
     wall_state: Vec<mdbc::BoundaryState>,
     /// Some phase is non-Newtonian (and the viscosity laminar): viscosities follow the shear.
     non_newtonian: bool,
+    /// Some phase has a yield stress: the yield part of its viscous stress enters the momentum
+    /// equation as a stress tensor (with the SPS stress), and the walls get the fluid's stress.
+    yield_form: bool,
     /// Body states now and at the start of the step.
     bodies: Vec<BodyState>,
     bodies0: Vec<BodyState>,
@@ -236,6 +239,8 @@ impl Solver {
             .collect();
         let non_newtonian = !matches!(config.viscosity, Viscosity::Artificial { .. })
             && config.phases.iter().any(|p| !p.rheology.is_newtonian());
+        let yield_form =
+            non_newtonian && config.phases.iter().any(|p| p.rheology.has_yield_stress());
         let n_obj = config
             .bodies
             .iter()
@@ -267,6 +272,7 @@ impl Solver {
             phase_const,
             wall_state: Vec::new(),
             non_newtonian,
+            yield_form,
             bodies: state.bodies,
             bodies0: Vec::new(),
             loads: vec![Load::default(); n_bodies],
@@ -635,7 +641,11 @@ impl Solver {
         self.rebuild_cells()?;
         let t0 = Instant::now();
         self.pack();
-        let visc = visc_code(&self.config.viscosity);
+        let visc = if self.yield_form {
+            interaction::VISC_LAMINAR_SPS
+        } else {
+            visc_code(&self.config.viscosity)
+        };
         let ctx = context(
             &self.config,
             &self.packed,
@@ -705,11 +715,15 @@ impl Solver {
     /// Packs the current state for the neighbour loop, with mDBC's boundary values when the
     /// walls are mDBC.
     fn pack(&mut self) {
-        let sps_on = matches!(self.config.viscosity, Viscosity::LaminarSps { .. });
+        let sps_on =
+            matches!(self.config.viscosity, Viscosity::LaminarSps { .. }) || self.yield_form;
         self.packed
             .update(&self.particles, &self.config.phases, &self.cells, sps_on);
         if let WallModel::Mdbc(slip) = self.config.walls {
             self.apply_mdbc(slip);
+        }
+        if self.yield_form {
+            self.extrapolate_wall_stress();
         }
     }
 
@@ -746,13 +760,48 @@ impl Solver {
         }
     }
 
+    /// Gives every boundary particle the Shepard average of the fluid's stress (the packed
+    /// tau/rho^2, SPS and yield parts) at its ghost node (under DBC at the particle itself), in
+    /// the packed arrays only: the stress term then sees the stress continued into the wall
+    /// instead of a jump to zero.
+    fn extrapolate_wall_stress(&mut self) {
+        let nb = self.particles.n_bound;
+        let ctx = context(
+            &self.config,
+            &self.packed,
+            &self.cells,
+            self.kernel.h,
+            &self.phase_const,
+            self.non_newtonian,
+        );
+        let p = &self.particles;
+        let mdbc = matches!(self.config.walls, WallModel::Mdbc(_));
+        let taus: Vec<SymTensor> = (0..nb)
+            .into_par_iter()
+            .with_min_len(64)
+            .map(|i| {
+                let g = if mdbc {
+                    p.pos[i] + p.ghost[i]
+                } else {
+                    p.pos[i]
+                };
+                ctx.shepard_stress(g)
+            })
+            .collect();
+        self.packed.set_boundary_stress(&taus);
+    }
+
     /// One force evaluation at the current state: fills `rates`, updates the SPS stresses and the
     /// apparent viscosities, and returns the time-step limits.
     fn evaluate(&mut self) -> StepLimits {
         let t0 = Instant::now();
         self.pack();
         let p = &self.particles;
-        let visc = visc_code(&self.config.viscosity);
+        let visc = if self.yield_form {
+            interaction::VISC_LAMINAR_SPS
+        } else {
+            visc_code(&self.config.viscosity)
+        };
         let diff = match self.config.diffusion {
             DensityDiffusion::None => interaction::DIFF_NONE,
             DensityDiffusion::Molteni { .. } => interaction::DIFF_MOLTENI,
@@ -790,6 +839,7 @@ impl Solver {
         let dp = self.config.dp;
         let rates = &self.rates;
         let phases = &self.config.phases;
+        let yield_form = self.yield_form;
         let p = &mut self.particles;
         let (rho, vel, phase) = (&p.rho, &p.vel, &p.phase);
         let lim = p.sps_tau[nb..]
@@ -800,20 +850,35 @@ impl Solver {
             .map(|(k, (tau, nu))| {
                 let i = nb + k;
                 let r = &rates[i];
+                // The yield part of an HBP phase's viscosity, which enters through the stress
+                // tensor (with the SPS stress) instead of the pair viscosity.
+                let mut nu_yield = 0.0;
                 if let Some((cs, ci)) = sps {
                     *tau = sps::sps_tau(r.grad_v, rho[i], dp, cs, ci);
+                } else if yield_form {
+                    *tau = SymTensor::ZERO;
                 }
                 if non_newtonian {
                     let ph = &phases[phase[i] as usize];
                     if !ph.rheology.is_newtonian() {
-                        *nu = ph.rheology.nu(rheology::shear_rate(r.grad_v), ph.eos.rho0);
+                        let gd = rheology::shear_rate(r.grad_v);
+                        let (nu_pair, nu_y) = ph.rheology.nu_split(gd, ph.eos.rho0);
+                        *nu = nu_pair;
+                        nu_yield = nu_y;
+                        if nu_y > 0.0 {
+                            let t = rheology::deviatoric_stress(r.grad_v, nu_y * ph.eos.rho0);
+                            let inv_rho2 = 1.0 / (rho[i] * rho[i]);
+                            tau.xx += t.xx * inv_rho2;
+                            tau.xz += t.xz * inv_rho2;
+                            tau.zz += t.zz * inv_rho2;
+                        }
                     }
                 }
                 StepLimits {
                     acc_max: r.acc.length_squared(),
                     vel_max: vel[i].length_squared(),
                     visc_max: r.visc,
-                    nu_max: *nu,
+                    nu_max: *nu + nu_yield,
                 }
             })
             .reduce(StepLimits::default, StepLimits::max);
