@@ -485,13 +485,19 @@ impl Context<'_> {
         }
     }
 
-    /// The Shepard average sum_f V_f W tau_f / sum_f V_f W of the fluid's packed stresses at the
-    /// point `g` (m); zero where no fluid particle is within the support.
-    pub fn shepard_stress(&self, g: Vector) -> SymTensor {
+    /// Calls `f(j, dx, dz, w, fw)` for every eight fluid candidates from index `j` around the
+    /// point `g` (m): (dx, dz) = g - r_j, w = W(|g - r_j|) and fw = F(|g - r_j|) (grad W = r F),
+    /// both zero in lanes outside the support. Returns false (and calls nothing) where `g` lies
+    /// outside the grid.
+    #[inline(always)]
+    fn fluid_around<F>(&self, g: Vector, mut f: F) -> bool
+    where
+        F: FnMut(usize, f32x8, f32x8, f32x8, f32x8),
+    {
         let cells = self.cells;
         let g = Vector::new(cells.wrap_x(g.x), g.y);
         let Some((ix, iz)) = cells.cell_coords(g) else {
-            return SymTensor::ZERO;
+            return false;
         };
         let pk = self.packed;
         let kl = KernelLanes::new(self.h, cells.cell);
@@ -500,7 +506,7 @@ impl Context<'_> {
         let za = f32x8::splat((g.y - (cells.origin.y + iz as Real * c)) as f32);
         let cxa = f32x8::splat(ix as f32);
         let zero = f32x8::ZERO;
-        let (mut sw, mut sxx, mut sxz, mut szz) = (zero, zero, zero, zero);
+        let wfac = f32x8::splat(kl.alpha_d);
         let two_inv_h = f32x8::splat((2.0 / self.h) as f32);
         cells.for_each_span(ix, iz, true, |sp| {
             let row_dz = za + kl.cell * f32x8::splat(sp.drow as f32);
@@ -509,20 +515,30 @@ impl Context<'_> {
             while j < sp.end {
                 let (dx, dz) = pk.r_ab(xa, cxs, row_dz, kl.cell, j);
                 let r2 = dx * dx + dz * dz;
-                let (_, inside) = kl.f(r2, sp.end - j);
+                let (fw, inside) = kl.f(r2, sp.end - j);
                 let r = r2.sqrt();
                 let t = (f32x8::ONE - r * kl.half_inv_h).fast_max(zero);
                 let t2 = t * t;
-                let w = inside.select(
-                    load(&pk.vol, j) * t2 * t2 * (f32x8::ONE + r * two_inv_h),
-                    zero,
-                );
-                sw += w;
-                sxx += w * load(&pk.txx, j);
-                sxz += w * load(&pk.txz, j);
-                szz += w * load(&pk.tzz, j);
+                let w = inside.select(wfac * t2 * t2 * (f32x8::ONE + r * two_inv_h), zero);
+                f(j, dx, dz, w, fw);
                 j += 8;
             }
+        });
+        true
+    }
+
+    /// The Shepard average sum_f V_f W tau_f / sum_f V_f W of the fluid's packed stresses at the
+    /// point `g` (m); zero where no fluid particle is within the support.
+    pub fn shepard_stress(&self, g: Vector) -> SymTensor {
+        let pk = self.packed;
+        let zero = f32x8::ZERO;
+        let (mut sw, mut sxx, mut sxz, mut szz) = (zero, zero, zero, zero);
+        self.fluid_around(g, |j, _, _, w, _| {
+            let vw = load(&pk.vol, j) * w;
+            sw += vw;
+            sxx += vw * load(&pk.txx, j);
+            sxz += vw * load(&pk.txz, j);
+            szz += vw * load(&pk.tzz, j);
         });
         let w = sw.reduce_add() as Real;
         if w <= 0.0 {
@@ -538,51 +554,28 @@ impl Context<'_> {
     /// The mDBC kernel sums at the point `g` (m) over the fluid particles (see
     /// [`crate::boundary::mdbc`]); zero sums where `g` lies outside the grid.
     pub fn ghost_sums(&self, g: Vector) -> GhostSums {
-        let cells = self.cells;
-        let g = Vector::new(cells.wrap_x(g.x), g.y);
-        let Some((ix, iz)) = cells.cell_coords(g) else {
-            return GhostSums::default();
-        };
         let pk = self.packed;
-        let kl = KernelLanes::new(self.h, cells.cell);
-        let c = cells.cell;
-        let xa = f32x8::splat((g.x - (cells.origin.x + ix as Real * c)) as f32);
-        let za = f32x8::splat((g.y - (cells.origin.y + iz as Real * c)) as f32);
-        let cxa = f32x8::splat(ix as f32);
         let zero = f32x8::ZERO;
         let mut m = [[zero; 3]; 3];
         let mut rhs = [zero; 3];
         let (mut svx, mut svz) = (zero, zero);
-        let wfac = f32x8::splat(kl.alpha_d);
-        let two_inv_h = f32x8::splat((2.0 / self.h) as f32);
-        cells.for_each_span(ix, iz, true, |sp| {
-            let row_dz = za + kl.cell * f32x8::splat(sp.drow as f32);
-            let cxs = cxa + f32x8::splat(sp.shift as f32);
-            let mut j = sp.start;
-            while j < sp.end {
-                let rem = sp.end - j;
-                // (dx, dz) = r_g - r_f; gradients are with respect to r_g.
-                let (dx, dz) = pk.r_ab(xa, cxs, row_dz, kl.cell, j);
-                let r2 = dx * dx + dz * dz;
-                let (f, inside) = kl.f(r2, rem);
-                let r = r2.sqrt();
-                let t = (f32x8::ONE - r * kl.half_inv_h).fast_max(zero);
-                let t2 = t * t;
-                let w = inside.select(wfac * t2 * t2 * (f32x8::ONE + r * two_inv_h), zero);
-                let vol = load(&pk.vol, j);
-                let fv = load(&pk.drho0, j);
-                let rows = [vol * w, vol * dx * f, vol * dz * f];
-                for k in 0..3 {
-                    m[k][0] += rows[k];
-                    m[k][1] -= rows[k] * dx;
-                    m[k][2] -= rows[k] * dz;
-                    rhs[k] += rows[k] * fv;
-                }
-                svx += rows[0] * load(&pk.vx, j);
-                svz += rows[0] * load(&pk.vz, j);
-                j += 8;
+        // (dx, dz) = r_g - r_f; gradients are with respect to r_g.
+        let inside = self.fluid_around(g, |j, dx, dz, w, f| {
+            let vol = load(&pk.vol, j);
+            let fv = load(&pk.drho0, j);
+            let rows = [vol * w, vol * dx * f, vol * dz * f];
+            for k in 0..3 {
+                m[k][0] += rows[k];
+                m[k][1] -= rows[k] * dx;
+                m[k][2] -= rows[k] * dz;
+                rhs[k] += rows[k] * fv;
             }
+            svx += rows[0] * load(&pk.vx, j);
+            svz += rows[0] * load(&pk.vz, j);
         });
+        if !inside {
+            return GhostSums::default();
+        }
         let red = |v: f32x8| v.reduce_add() as Real;
         GhostSums {
             m: m.map(|row| row.map(red)),

@@ -28,6 +28,20 @@ pub const CELL_SKIN: Real = 0.025;
 /// h (1 + CELL_SKIN), a 5x5 neighbourhood (see [`crate::neighbors`]).
 pub const CELL_REACH: usize = 2;
 
+/// [`context`] from a solver's fields, borrowing each field on its own (so that others stay free).
+macro_rules! solver_context {
+    ($s:expr) => {
+        context(
+            &$s.config,
+            &$s.packed,
+            &$s.cells,
+            $s.kernel.h,
+            &$s.phase_const,
+            $s.non_newtonian,
+        )
+    };
+}
+
 /// How close (in dp) a body particle may come to a fixed wall face: 1.5 dp leaves one particle
 /// spacing between the body's face (dp/2 outside its particles) and the wall's, room for one row
 /// of fluid particles at their natural spacing. Closer, the fluid trapped in the gap has nowhere
@@ -646,14 +660,7 @@ impl Solver {
         } else {
             visc_code(&self.config.viscosity)
         };
-        let ctx = context(
-            &self.config,
-            &self.packed,
-            &self.cells,
-            self.kernel.h,
-            &self.phase_const,
-            self.non_newtonian,
-        );
+        let ctx = solver_context!(self);
         let p = &self.particles;
         let all: Vec<usize> = (0..p.n_bound).collect();
         let acc = interaction::boundary_accelerations(&ctx, &all, visc);
@@ -731,14 +738,7 @@ impl Solver {
     /// ghost node, written to the particle (density) and the packed arrays (both).
     fn apply_mdbc(&mut self, slip: Slip) {
         let nb = self.particles.n_bound;
-        let ctx = context(
-            &self.config,
-            &self.packed,
-            &self.cells,
-            self.kernel.h,
-            &self.phase_const,
-            self.non_newtonian,
-        );
+        let ctx = solver_context!(self);
         let p = &self.particles;
         let pc = &self.phase_const;
         let deadband = mdbc::APPROACH_DEADBAND * self.config.c0;
@@ -766,14 +766,7 @@ impl Solver {
     /// instead of a jump to zero.
     fn extrapolate_wall_stress(&mut self) {
         let nb = self.particles.n_bound;
-        let ctx = context(
-            &self.config,
-            &self.packed,
-            &self.cells,
-            self.kernel.h,
-            &self.phase_const,
-            self.non_newtonian,
-        );
+        let ctx = solver_context!(self);
         let p = &self.particles;
         let mdbc = matches!(self.config.walls, WallModel::Mdbc(_));
         let taus: Vec<SymTensor> = (0..nb)
@@ -807,14 +800,7 @@ impl Solver {
             DensityDiffusion::Molteni { .. } => interaction::DIFF_MOLTENI,
             DensityDiffusion::Fourtakas { .. } => interaction::DIFF_FOURTAKAS,
         };
-        let ctx = context(
-            &self.config,
-            &self.packed,
-            &self.cells,
-            self.kernel.h,
-            &self.phase_const,
-            self.non_newtonian,
-        );
+        let ctx = solver_context!(self);
         let nb = p.n_bound;
         interaction::compute_rates(&ctx, nb, p.len(), visc, diff, &mut self.rates);
         if self.config.bodies.iter().any(BodyDef::has_free_dof) {
