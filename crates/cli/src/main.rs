@@ -141,6 +141,9 @@ enum Cmd {
         /// Compare the run already in the folder instead of running again.
         #[arg(long)]
         existing: bool,
+        /// `waves` only: the wave periods to run (s, repeatable; default 1.0, 1.5 and 2.0).
+        #[arg(long = "period", value_name = "SECONDS")]
+        periods: Vec<f64>,
     },
 }
 
@@ -497,7 +500,14 @@ fn real_main(cli: Cli) -> Result<()> {
             threads,
             quiet,
             existing,
+            periods,
         } => {
+            if !periods.is_empty() && which != "waves" {
+                anyhow::bail!("--period applies to `validate waves` only");
+            }
+            if let Some(t) = periods.iter().find(|t| !(0.3..=10.0).contains(*t)) {
+                anyhow::bail!("--period {t}: allowed 0.3 to 10 s");
+            }
             let base = match which.as_str() {
                 "dam-break" | "still-water" | "poiseuille" | "corner" | "channel" | "oil-layer"
                 | "lock-exchange" | "floating-box" | "waves" => which.clone(),
@@ -508,7 +518,12 @@ fn real_main(cli: Cli) -> Result<()> {
             if which == "waves" {
                 let out = out.unwrap_or_else(|| PathBuf::from("runs/validate-waves"));
                 let mut pass = true;
-                for &period in boomsph::validate_bodies::WAVE_PERIODS {
+                let periods = if periods.is_empty() {
+                    boomsph::validate_bodies::WAVE_PERIODS.to_vec()
+                } else {
+                    periods
+                };
+                for &period in &periods {
                     let vsets = boomsph::validate_bodies::wave_variant_sets(0.04, period);
                     let dir = out.join(format!("T{period}"));
                     if !existing {
