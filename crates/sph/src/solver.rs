@@ -655,11 +655,7 @@ impl Solver {
         self.rebuild_cells()?;
         let t0 = Instant::now();
         self.pack();
-        let visc = if self.yield_form {
-            interaction::VISC_LAMINAR_SPS
-        } else {
-            visc_code(&self.config.viscosity)
-        };
+        let visc = self.loop_visc_code();
         let ctx = solver_context!(self);
         let p = &self.particles;
         let all: Vec<usize> = (0..p.n_bound).collect();
@@ -760,6 +756,16 @@ impl Solver {
         }
     }
 
+    /// The neighbour loop's viscous variant: the configured one, or the one with the stress term
+    /// when a phase has a yield stress (that term carries the yield part, with or without SPS).
+    fn loop_visc_code(&self) -> u8 {
+        if self.yield_form {
+            interaction::VISC_LAMINAR_SPS
+        } else {
+            visc_code(&self.config.viscosity)
+        }
+    }
+
     /// Gives every boundary particle the Shepard average of the fluid's stress (the packed
     /// tau/rho^2, SPS and yield parts) at its ghost node (under DBC at the particle itself), in
     /// the packed arrays only: the stress term then sees the stress continued into the wall
@@ -790,11 +796,7 @@ impl Solver {
         let t0 = Instant::now();
         self.pack();
         let p = &self.particles;
-        let visc = if self.yield_form {
-            interaction::VISC_LAMINAR_SPS
-        } else {
-            visc_code(&self.config.viscosity)
-        };
+        let visc = self.loop_visc_code();
         let diff = match self.config.diffusion {
             DensityDiffusion::None => interaction::DIFF_NONE,
             DensityDiffusion::Molteni { .. } => interaction::DIFF_MOLTENI,
