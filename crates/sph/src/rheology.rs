@@ -129,10 +129,9 @@ pub fn deviatoric_stress(g: Tensor, eta: Real) -> SymTensor {
 /// Shear-rate magnitude |gamma_dot| = sqrt(2 D':D') (1/s) of a 2D velocity gradient `g` (1/s),
 /// D' = D - tr(D)/2 I the deviatoric strain rate.
 pub fn shear_rate(g: Tensor) -> Real {
-    let d = g.sym();
-    let half_tr = 0.5 * (d.xx + d.zz);
-    let (a, c) = (d.xx - half_tr, d.zz - half_tr);
-    (2.0 * (a * a + 2.0 * d.xz * d.xz + c * c)).sqrt()
+    // D' itself: the stress 2 eta D' at eta = 1/2 (exactly D', 2 x 0.5 = 1).
+    let d = deviatoric_stress(g, 0.5);
+    (2.0 * (d.xx * d.xx + 2.0 * d.xz * d.xz + d.zz * d.zz)).sqrt()
 }
 
 #[cfg(test)]

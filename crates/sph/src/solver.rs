@@ -194,6 +194,8 @@ pub struct Solver {
     buf_r: Vec<Real>,
     phase_const: Vec<PhaseConst>,
     wall_state: Vec<mdbc::BoundaryState>,
+    /// The walls' stresses from the fluid (tau/rho^2), reused between evaluations.
+    wall_tau: Vec<SymTensor>,
     /// Some phase is non-Newtonian (and the viscosity laminar): viscosities follow the shear.
     non_newtonian: bool,
     /// Some phase has a yield stress: the yield part of its viscous stress enters the momentum
@@ -285,6 +287,7 @@ impl Solver {
             buf_r: Vec::new(),
             phase_const,
             wall_state: Vec::new(),
+            wall_tau: Vec::new(),
             non_newtonian,
             yield_form,
             bodies: state.bodies,
@@ -775,7 +778,7 @@ impl Solver {
         let ctx = solver_context!(self);
         let p = &self.particles;
         let mdbc = matches!(self.config.walls, WallModel::Mdbc(_));
-        let taus: Vec<SymTensor> = (0..nb)
+        (0..nb)
             .into_par_iter()
             .with_min_len(64)
             .map(|i| {
@@ -786,8 +789,8 @@ impl Solver {
                 };
                 ctx.shepard_stress(g)
             })
-            .collect();
-        self.packed.set_boundary_stress(&taus);
+            .collect_into_vec(&mut self.wall_tau);
+        self.packed.set_boundary_stress(&self.wall_tau);
     }
 
     /// One force evaluation at the current state: fills `rates`, updates the SPS stresses and the
