@@ -11,7 +11,7 @@ mod common;
 /// carries the acoustic noise of weak compressibility) within 2% of rho g H, H the total depth;
 /// largest speed at any output under 0.005 sqrt(g H); the interface flat within 1 dp (in every
 /// column of 2 dp the highest water and lowest oil particles stay within 1 dp of their initial
-/// rows, which also rules out mixing). The speed bound is not met (see below). Mass is conserved exactly (particles keep their mass) and
+/// rows, which also rules out mixing). Mass is conserved exactly (particles keep their mass) and
 /// volume within 0.1% (it changes only by compression, 1e-3 at most here).
 #[test]
 fn oil_over_water_stays_at_rest() {
@@ -36,14 +36,12 @@ fn oil_over_water_stays_at_rest() {
         n += 1;
     }
     assert!(n >= 20);
-    // The speed bound, 0.005 sqrt(g H), is NOT met (docs/validation.md section 10: the
-    // free-surface corners at the side walls reach 0.04 to 0.05 m/s, 1.3% to 1.6% of
-    // sqrt(g H), as one-phase still water with mDBC does); this checks the core issue's
-    // still-water bound, 0.02 sqrt(g H), so that a worse state fails.
+    // The speed bound, 0.005 sqrt(g H) = 0.0157 m/s (0.003 m/s measured; before the
+    // dry-wall rule of mDBC, docs/physics.md, the free-surface corners reached 0.05 m/s).
     let vmax = summary["metrics"]["max_fluid_speed_over_outputs_m_s"]
         .as_f64()
         .unwrap();
-    let limit = 0.02 * (9.81f64 * 1.0).sqrt();
+    let limit = 0.005 * (9.81f64 * 1.0).sqrt();
     assert!(vmax < limit, "largest speed {vmax} m/s, limit {limit}");
     let itf = boomsph::validate::interface(&dir).unwrap();
     assert!(

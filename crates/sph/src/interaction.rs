@@ -59,6 +59,9 @@ pub struct Packed {
     tzz: Vec<f32>,
     phase: Vec<f32>,
     nu: Vec<f32>,
+    /// How wet each boundary particle's ghost node is (the boundary block only, plus `PAD`): 1
+    /// under DBC, [`BoundaryState::wet`] under mDBC.
+    wet: Vec<f32>,
 }
 
 const PAD: usize = 8;
@@ -104,6 +107,8 @@ impl Packed {
         });
         fill(&mut self.phase, n, -1.0, |i| p.phase[i] as f32);
         fill(&mut self.nu, n, 0.0, |i| p.nu[i] as f32);
+        self.wet.clear();
+        self.wet.resize(p.n_bound + PAD, 1.0);
         if sps {
             fill(&mut self.txx, n, 0.0, |i| p.sps_tau[i].xx as f32);
             fill(&mut self.txz, n, 0.0, |i| p.sps_tau[i].xz as f32);
@@ -130,6 +135,7 @@ impl Packed {
         self.vz[i] = b.v_continuity.y as f32;
         self.wvx[i] = b.v_viscous.x as f32;
         self.wvz[i] = b.v_viscous.y as f32;
+        self.wet[i] = b.wet as f32;
     }
 
     /// Overwrites the boundary particles' packed stresses with `taus`, one per boundary particle,
@@ -199,6 +205,12 @@ pub struct Context<'a> {
     /// Sum the velocity gradient (`Rates::grad_v`) even without SPS: a non-Newtonian phase
     /// needs its shear rate.
     pub grad: bool,
+    /// Squared distances (m^2) over which a dry boundary particle's share in a fluid
+    /// neighbour's P_a pressure term ramps from full to none (mdbc::DRY_REACH times dp).
+    pub dry_reach2: (Real, Real),
+    /// The closing speed (m/s) at which a dry boundary particle takes its full share in a fluid
+    /// neighbour's P_a term whatever the distance (mdbc::DRY_REACH_SPEED times c0).
+    pub dry_reach_speed: Real,
 }
 
 /// Eight consecutive values starting at `j`.
@@ -304,6 +316,12 @@ impl Context<'_> {
             f32x8::splat(self.gravity_dir.x as f32),
             f32x8::splat(self.gravity_dir.y as f32),
         );
+        // The dry-wall reach: r^2 where the share starts to fall, and 1 / the ramp's width.
+        let reach_in = f32x8::splat(self.dry_reach2.0 as f32);
+        let reach_span = f32x8::splat((1.0 / (self.dry_reach2.1 - self.dry_reach2.0)) as f32);
+        let dry_walls = matches!(self.walls, WallModel::Mdbc(_));
+        let inv_reach_speed = f32x8::splat((1.0 / self.dry_reach_speed) as f32);
+        let wet_a = if WALL { f32x8::splat(pk.wet[a]) } else { one };
 
         let (mut ax, mut az) = (zero, zero);
         let mut div = zero;
@@ -350,7 +368,29 @@ impl Context<'_> {
                         visc = visc.fast_max(inside.select(vr * inv_r2_eta2, zero));
                     }
                     div += continuity::divergence_term(vol_b, dv, gw);
-                    let s = pressure::pressure_factor(vol_b, p_a, load(&pk.press, j), inv_rho_a);
+                    // The fluid particle's P_a counts against a boundary particle in full where
+                    // the wall is wet, and against a dry one only within its reach
+                    // (mdbc::DRY_REACH); the boundary particle's reaction uses the same share.
+                    let s = if (fluid_block && !WALL) || !dry_walls {
+                        pressure::pressure_factor(vol_b, p_a, load(&pk.press, j), inv_rho_a)
+                    } else {
+                        let wet = if WALL { wet_a } else { load(&pk.wet, j) };
+                        let t = (one - (r2 - reach_in) * reach_span)
+                            .fast_max(zero)
+                            .fast_min(one);
+                        let near = t * t * (f32x8::splat(3.0) - t - t);
+                        // The pair's relative speed over the reach speed, 0 to 1.
+                        let moving =
+                            ((dv.0 * dv.0 + dv.1 * dv.1).sqrt() * inv_reach_speed).fast_min(one);
+                        let share = wet + (one - wet) * near.fast_max(moving);
+                        if WALL {
+                            let p_f = load(&pk.press, j) * share;
+                            pressure::pressure_factor(vol_b, p_a, p_f, inv_rho_a)
+                        } else {
+                            let p_f = p_a * share;
+                            pressure::pressure_factor(vol_b, p_f, load(&pk.press, j), inv_rho_a)
+                        }
+                    };
                     ax -= s * gw.0;
                     az -= s * gw.1;
                     let r_dot_gw = r2 * f;

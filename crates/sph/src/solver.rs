@@ -682,6 +682,12 @@ impl Solver {
         let dom = self.config.domain;
         let (lo, hi) = self.config.density_ratio_limits;
         let pc = &self.phase_const;
+        // Under mDBC a boundary particle's density is not a state but an extrapolation from its
+        // ghost node, remade every evaluation: only its finiteness is checked.
+        let derived = match self.config.walls {
+            WallModel::Mdbc(_) => p.n_bound,
+            WallModel::Dbc => 0,
+        };
         let bad = |i: usize| -> bool {
             let r0 = pc[p.phase[i] as usize].rho0;
             let rho = p.rho[i];
@@ -689,8 +695,7 @@ impl Solver {
                 && p.vel[i].is_finite()
                 && rho.is_finite()
                 && dom.contains(p.pos[i])
-                && rho >= lo * r0
-                && rho <= hi * r0)
+                && (i < derived || (rho >= lo * r0 && rho <= hi * r0)))
         };
         if let Some(i) = (0..p.len())
             .into_par_iter()
@@ -914,6 +919,12 @@ fn context<'a>(
         walls: config.walls,
         pc,
         grad,
+        dry_reach2: {
+            let (a, b) = mdbc::DRY_REACH;
+            let d2 = config.dp * config.dp;
+            (a * a * d2, b * b * d2)
+        },
+        dry_reach_speed: mdbc::DRY_REACH_SPEED * config.c0,
     }
 }
 

@@ -28,6 +28,13 @@
 //! stays the wall's. (Mirroring the tangential velocity in the continuity equation too, as a
 //! full ghost would, lowers the density of fluid sliding along a wall and draws it into the wall:
 //! a dam break then leaks through its left wall within 0.15 s.)
+//!
+//! Dry walls: a boundary particle whose ghost node sees little fluid ([`wetness`] under 1, the
+//! wall above a free surface) takes part in a fluid neighbour's P_a pressure term only as far as
+//! the pair closes on it or comes within [`DRY_REACH`] of it (the neighbour loop applies the
+//! share to both sides of the pair). Otherwise the dry particles above the water line push the
+//! top-row fluid particle away from the wall through P_a, and the contact line never comes to rest
+//! (docs/physics.md, mDBC, "Dry walls and the free-surface contact line").
 
 use super::Slip;
 use crate::math::{Real, Vector};
@@ -119,6 +126,37 @@ pub struct BoundaryState {
     pub v_continuity: Vector,
     /// Velocity in the viscous terms (m/s), per [`Slip`].
     pub v_viscous: Vector,
+    /// How wet the ghost node is (0 to 1): [`wetness`] of its Shepard sum. A dry wall particle
+    /// (0) does not take part in its fluid neighbours' P_a pressure term beyond
+    /// [`DRY_REACH`] (see the module documentation).
+    pub wet: Real,
+}
+
+/// Ghost nodes with Shepard sums from `WET_SHEPARD.0` to `WET_SHEPARD.1` ramp from dry to wet
+/// (-). The lower end is [`MIN_SHEPARD`], below which the particle also takes rho0.
+pub const WET_SHEPARD: (Real, Real) = (MIN_SHEPARD, 0.4);
+
+/// The distances (in dp) over which a dry wall particle's share in a fluid neighbour's P_a
+/// pressure term ramps from full (closer than `DRY_REACH.0`) to none (beyond `DRY_REACH.1`).
+/// A fluid particle at rest beside a wall sits dp from the first wall row, and 1.41 dp from the
+/// nearest dry particle above the water line; one closing on a dry wall is pushed back from
+/// 1.25 dp in.
+pub const DRY_REACH: (Real, Real) = (1.0, 1.25);
+
+/// The closing speed, as a fraction of c0, at which a dry wall particle takes its full share in
+/// a fluid neighbour's P_a term at any distance (the share rises linearly from 0 at rest): the
+/// no-penetration dead band, [`APPROACH_DEADBAND`].
+pub const DRY_REACH_SPEED: Real = APPROACH_DEADBAND;
+
+/// The wet fraction (0 to 1) of a ghost node with Shepard sum `s`: a smooth step over
+/// [`WET_SHEPARD`], 0 for NaN (a node outside the grid).
+pub fn wetness(s: Real) -> Real {
+    if s.is_nan() {
+        return 0.0;
+    }
+    let (lo, hi) = WET_SHEPARD;
+    let t = ((s - lo) / (hi - lo)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
 }
 
 /// Below this Shepard sum the ghost node's velocity is not used at all (-).
@@ -144,11 +182,13 @@ pub fn boundary_state(
         .map(|f| (rho0 + f).max(rho0))
         .unwrap_or(rho0);
     let s = sums.shepard();
+    let wet = wetness(s);
     if s.is_nan() || s < MIN_SHEPARD_VELOCITY {
         return BoundaryState {
             rho,
             v_continuity: v_wall,
             v_viscous: v_wall,
+            wet,
         };
     }
     let vg = sums.vel / s;
@@ -167,6 +207,7 @@ pub fn boundary_state(
         rho,
         v_continuity: v_wall - n * approach,
         v_viscous,
+        wet,
     }
 }
 
@@ -252,7 +293,8 @@ mod tests {
             BoundaryState {
                 rho: 1000.0,
                 v_continuity: vw,
-                v_viscous: vw
+                v_viscous: vw,
+                wet: 0.0,
             }
         );
         let s = half_plane(Vector::new(0.0, 0.005), |_| -2.0, |_| Vector::ZERO);
