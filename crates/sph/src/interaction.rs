@@ -208,7 +208,7 @@ pub struct Context<'a> {
     /// Squared distances (m^2) over which a dry boundary particle's share in a fluid
     /// neighbour's P_a pressure term ramps from full to none (mdbc::DRY_REACH times dp).
     pub dry_reach2: (Real, Real),
-    /// The closing speed (m/s) at which a dry boundary particle takes its full share in a fluid
+    /// The relative speed (m/s) at which a dry boundary particle takes its full share in a fluid
     /// neighbour's P_a term whatever the distance (mdbc::DRY_REACH_SPEED times c0).
     pub dry_reach_speed: Real,
 }
@@ -319,7 +319,6 @@ impl Context<'_> {
         // The dry-wall reach: r^2 where the share starts to fall, and 1 / the ramp's width.
         let reach_in = f32x8::splat(self.dry_reach2.0 as f32);
         let reach_span = f32x8::splat((1.0 / (self.dry_reach2.1 - self.dry_reach2.0)) as f32);
-        let dry_walls = matches!(self.walls, WallModel::Mdbc(_));
         let inv_reach_speed = f32x8::splat((1.0 / self.dry_reach_speed) as f32);
         let wet_a = if WALL { f32x8::splat(pk.wet[a]) } else { one };
 
@@ -369,9 +368,11 @@ impl Context<'_> {
                     }
                     div += continuity::divergence_term(vol_b, dv, gw);
                     // The fluid particle's P_a counts against a boundary particle in full where
-                    // the wall is wet, and against a dry one only within its reach
-                    // (mdbc::DRY_REACH); the boundary particle's reaction uses the same share.
-                    let s = if (fluid_block && !WALL) || !dry_walls {
+                    // the wall is wet (always under DBC), and against a dry one only within
+                    // mdbc::DRY_REACH or as fast as mdbc::DRY_REACH_SPEED; the boundary
+                    // particle's reaction uses the same share. (With wet = 1 the share is 1
+                    // exactly.)
+                    let s = if fluid_block && !WALL {
                         pressure::pressure_factor(vol_b, p_a, load(&pk.press, j), inv_rho_a)
                     } else {
                         let wet = if WALL { wet_a } else { load(&pk.wet, j) };

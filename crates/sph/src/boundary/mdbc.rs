@@ -31,8 +31,8 @@
 //!
 //! Dry walls: a boundary particle whose ghost node sees little fluid ([`wetness`] under 1, the
 //! wall above a free surface) takes part in a fluid neighbour's P_a pressure term only as far as
-//! the pair closes on it or comes within [`DRY_REACH`] of it (the neighbour loop applies the
-//! share to both sides of the pair). Otherwise the dry particles above the water line push the
+//! the pair moves relative to each other ([`DRY_REACH_SPEED`]) or comes within [`DRY_REACH`]
+//! (the neighbour loop applies the share to both sides of the pair). Otherwise the dry particles above the water line push the
 //! top-row fluid particle away from the wall through P_a, and the contact line never comes to rest
 //! (docs/physics.md, mDBC, "Dry walls and the free-surface contact line").
 
@@ -139,11 +139,11 @@ pub const WET_SHEPARD: (Real, Real) = (MIN_SHEPARD, 0.4);
 /// The distances (in dp) over which a dry wall particle's share in a fluid neighbour's P_a
 /// pressure term ramps from full (closer than `DRY_REACH.0`) to none (beyond `DRY_REACH.1`).
 /// A fluid particle at rest beside a wall sits dp from the first wall row, and 1.41 dp from the
-/// nearest dry particle above the water line; one closing on a dry wall is pushed back from
-/// 1.25 dp in.
+/// nearest dry particle above the water line; one at rest coming closer to a dry wall is pushed
+/// back from 1.25 dp in.
 pub const DRY_REACH: (Real, Real) = (1.0, 1.25);
 
-/// The closing speed, as a fraction of c0, at which a dry wall particle takes its full share in
+/// The relative speed, as a fraction of c0, at which a dry wall particle takes its full share in
 /// a fluid neighbour's P_a term at any distance (the share rises linearly from 0 at rest): the
 /// no-penetration dead band, [`APPROACH_DEADBAND`].
 pub const DRY_REACH_SPEED: Real = APPROACH_DEADBAND;
