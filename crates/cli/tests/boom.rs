@@ -1,14 +1,14 @@
 //! The boom end to end (issue 6) at CI resolution: the built-in case `boom-short` (dp = 0.05 m, a
-//! 5 m tank 2.25 m deep, a boom towed at 0.30 m/s, after a 3 s ramp, for 6 s into a slick of
-//! heavy oil one particle thick).
+//! 5 m tank 2.25 m deep, a boom towed at 0.30 m/s, after a 3 s ramp, for 6 s, boom A's for 8 s,
+//! into a slick of heavy oil one particle thick).
 //!
 //! References: the prescribed tow (exact); Archimedes (the boom's mass is the water it displaces
 //! at its draft); the paper's statement that booms hold oil at 0.30 m/s (Table 3: no failure
 //! during its runs); for the sinkage of a forward-bent skirt, the load of the pressure difference
 //! across the boom on the skirt's bent part (docs/boom.md, "Heave of a towed boom").
 //! Tolerances: the tow to rounding; the mean heave of boom A (vertical skirt: no vertical load
-//! from the tow) over its last heave period within the issue's 5% of its draft; no fluid particle crossing
-//! the skirt above its tip (any crossing is a leak); no oil behind the skirt. Boom C sinks more
+//! from the tow) over its last heave period within the issue's 5% of its draft; no fluid
+//! particle crossing the skirt above its tip (any crossing is a leak); no oil behind the skirt. Boom C sinks more
 //! than 5% (11% at this resolution): the test checks that its sinkage is the skirt load's, within
 //! a factor of 2 (the load model takes the pressure difference as uniform over the depth, and the
 //! tow force in this closed tank swings by +-150 N/m with its sloshing over the 2 s averaged).

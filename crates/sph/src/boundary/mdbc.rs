@@ -32,9 +32,10 @@
 //! Dry walls: a boundary particle whose ghost node sees little fluid ([`wetness`] under 1, the
 //! wall above a free surface) takes part in a fluid neighbour's P_a pressure term only as far as
 //! the pair moves relative to each other ([`DRY_REACH_SPEED`]) or comes within [`DRY_REACH`]
-//! (the neighbour loop applies the share to both sides of the pair). Otherwise the dry particles above the water line push the
-//! top-row fluid particle away from the wall through P_a, and the contact line never comes to rest
-//! (docs/physics.md, mDBC, "Dry walls and the free-surface contact line").
+//! (the neighbour loop applies the share to both sides of the pair). Otherwise the dry particles
+//! above the water line push the top-row fluid particle away from the wall through P_a, and the
+//! contact line never comes to rest (docs/physics.md, mDBC, "Dry walls and the free-surface
+//! contact line").
 
 use super::Slip;
 use crate::math::{Real, Vector};
@@ -127,8 +128,8 @@ pub struct BoundaryState {
     /// Velocity in the viscous terms (m/s), per [`Slip`].
     pub v_viscous: Vector,
     /// How wet the ghost node is (0 to 1): [`wetness`] of its Shepard sum. A dry wall particle
-    /// (0) does not take part in its fluid neighbours' P_a pressure term beyond
-    /// [`DRY_REACH`] (see the module documentation).
+    /// (0) takes part in a fluid neighbour's P_a pressure term only within [`DRY_REACH`] or in
+    /// proportion to the pair's relative speed ([`DRY_REACH_SPEED`]; module documentation).
     pub wet: Real,
 }
 
@@ -215,6 +216,25 @@ pub fn boundary_state(
 mod tests {
     use super::*;
     use crate::kernel::Wendland;
+
+    /// Wetness: 0 at and below the rho0 threshold (and for a node outside the grid), 1 from the
+    /// upper end of the ramp, smooth and rising in between.
+    #[test]
+    fn wetness_ramps_from_dry_to_wet() {
+        assert_eq!(wetness(Real::NAN), 0.0);
+        assert_eq!(wetness(0.0), 0.0);
+        assert_eq!(wetness(MIN_SHEPARD), 0.0);
+        assert_eq!(wetness(WET_SHEPARD.1), 1.0);
+        assert_eq!(wetness(1.0), 1.0);
+        let mid = 0.5 * (WET_SHEPARD.0 + WET_SHEPARD.1);
+        assert!((wetness(mid) - 0.5).abs() < 1e-12);
+        let mut last = 0.0;
+        for k in 0..=100 {
+            let w = wetness(WET_SHEPARD.0 + (WET_SHEPARD.1 - WET_SHEPARD.0) * k as Real / 100.0);
+            assert!(w >= last);
+            last = w;
+        }
+    }
 
     /// Sums at `g` over a half-plane lattice z > 0 (a wall face at z = 0) of a field f.
     fn half_plane(
