@@ -146,4 +146,52 @@ mod tests {
             assert!(xz.abs() < 1e-3 && zx.abs() < 1e-3);
         }
     }
+
+    /// Why a square lattice of fluid at rest drifts (docs/validation.md sections 5 and 10): under
+    /// a uniform pressure P the symmetric pressure term is the force of the potential
+    /// (P m / rho^2) sum_a sum_b W_ab, so the lattice is stable against a displacement pattern
+    /// only if sum W rises along it. For one column sliding along itself against the others the
+    /// stiffness is the sum of d^2 W / dz^2 over the neighbours in other columns. Computed here
+    /// (finite differences of W on the unit lattice): barely positive at coefh 1.0 (about 0.3% of
+    /// the same column's sum: nearly neutral, a slow drift) and negative at coefh 1.2 (the
+    /// lattice rearranges), for one column and for alternate columns sliding opposite ways.
+    #[test]
+    fn square_lattice_column_sliding_is_neutral_at_coefh_1_and_unstable_at_1_2() {
+        let stiffness = |coefh: Real| {
+            let k = Wendland::new(coefh * 2f64.sqrt());
+            let e = 1e-4;
+            let d2 = |x: Real, z: Real| {
+                let w = |z: Real| k.w((x * x + z * z).sqrt());
+                (w(z + e) - 2.0 * w(z) + w(z - e)) / (e * e)
+            };
+            let (mut same, mut one, mut alternate) = (0.0, 0.0, 0.0);
+            for i in -4i32..=4 {
+                for j in -4i32..=4 {
+                    let v = d2(i as Real, j as Real);
+                    if i == 0 {
+                        if j != 0 {
+                            same += v;
+                        }
+                    } else {
+                        one += v;
+                        if i % 2 != 0 {
+                            alternate += 4.0 * v;
+                        }
+                    }
+                }
+            }
+            (same, one, alternate)
+        };
+        let (same, one, alternate) = stiffness(1.0);
+        assert!(
+            one > 0.0 && one < 0.01 * same,
+            "coefh 1.0: {one} against {same}"
+        );
+        assert!(alternate > 0.0);
+        let (_, one, alternate) = stiffness(1.2);
+        assert!(
+            one < 0.0 && alternate < 0.0,
+            "coefh 1.2: {one}, {alternate}"
+        );
+    }
 }
