@@ -205,12 +205,13 @@ pub struct Context<'a> {
     /// Sum the velocity gradient (`Rates::grad_v`) even without SPS: a non-Newtonian phase
     /// needs its shear rate.
     pub grad: bool,
-    /// Squared distances (m^2) over which a dry boundary particle's share in a fluid
-    /// neighbour's P_a pressure term ramps from full to none (mdbc::DRY_REACH times dp).
+    /// The squared distance (m^2) within which a dry boundary particle takes its full share in
+    /// a fluid neighbour's P_a pressure term, and 1 / the width (m^-2) of the squared distances
+    /// over which that share falls to none (mdbc::DRY_REACH times dp).
     pub dry_reach2: (Real, Real),
-    /// The relative speed (m/s) at which a dry boundary particle takes its full share in a fluid
-    /// neighbour's P_a term whatever the distance (mdbc::DRY_REACH_SPEED times c0).
-    pub dry_reach_speed: Real,
+    /// 1 / the relative speed (s/m) at which a dry boundary particle takes its full share in a
+    /// fluid neighbour's P_a term whatever the distance (mdbc::DRY_REACH_SPEED times c0).
+    pub inv_dry_reach_speed: Real,
 }
 
 /// Eight consecutive values starting at `j`.
@@ -318,8 +319,8 @@ impl Context<'_> {
         );
         // The dry-wall reach: r^2 where the share starts to fall, and 1 / the ramp's width.
         let reach_in = f32x8::splat(self.dry_reach2.0 as f32);
-        let reach_span = f32x8::splat((1.0 / (self.dry_reach2.1 - self.dry_reach2.0)) as f32);
-        let inv_reach_speed = f32x8::splat((1.0 / self.dry_reach_speed) as f32);
+        let reach_span = f32x8::splat(self.dry_reach2.1 as f32);
+        let inv_reach_speed = f32x8::splat(self.inv_dry_reach_speed as f32);
         let wet_a = if WALL { f32x8::splat(pk.wet[a]) } else { one };
 
         let (mut ax, mut az) = (zero, zero);

@@ -922,9 +922,9 @@ fn context<'a>(
         dry_reach2: {
             let (a, b) = mdbc::DRY_REACH;
             let d2 = config.dp * config.dp;
-            (a * a * d2, b * b * d2)
+            (a * a * d2, 1.0 / (b * b * d2 - a * a * d2))
         },
-        dry_reach_speed: mdbc::DRY_REACH_SPEED * config.c0,
+        inv_dry_reach_speed: 1.0 / (mdbc::DRY_REACH_SPEED * config.c0),
     }
 }
 
