@@ -213,6 +213,11 @@ pub struct Physics {
     /// mDBC's velocity condition for the viscous terms: "no-slip" or "free-slip".
     #[serde(default = "d_slip")]
     pub wall_slip: String,
+    /// mDBC's dry wall particles (above a free surface) in a fluid neighbour's P_a pressure
+    /// term: "full" (as wet ones, the default) or "near" (only within a spacing or in proportion
+    /// to the pair's relative speed: the contact-line rule of docs/physics.md).
+    #[serde(default = "d_dry_walls")]
+    pub dry_walls: String,
     /// The fluid whose rho0 and particle mass the walls take.
     #[serde(default = "d_water")]
     pub wall_fluid: String,
@@ -734,6 +739,9 @@ fn d_walls() -> String {
 fn d_slip() -> String {
     "no-slip".into()
 }
+fn d_dry_walls() -> String {
+    "full".into()
+}
 fn d_water() -> String {
     "water".into()
 }
@@ -1033,6 +1041,7 @@ pub fn validate(c: &Case) -> Result<()> {
     )?;
     one_of("physics.walls", &p.walls, &["mdbc", "dbc"])?;
     one_of("physics.wall_slip", &p.wall_slip, &["no-slip", "free-slip"])?;
+    one_of("physics.dry_walls", &p.dry_walls, &["full", "near"])?;
     within(
         "time.gauges",
         c.time.gauges,

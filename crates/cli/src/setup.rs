@@ -1020,6 +1020,7 @@ pub fn build(c: &Case) -> Result<Setup> {
             (_, "free-slip") => WallModel::Mdbc(Slip::FreeSlip),
             _ => WallModel::Mdbc(Slip::NoSlip),
         },
+        dry_wall_rule: c.physics.dry_walls == "near",
         phases,
         domain,
         periodic_x: c.domain.periodic_x,

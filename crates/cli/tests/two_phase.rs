@@ -36,8 +36,9 @@ fn oil_over_water_stays_at_rest() {
         n += 1;
     }
     assert!(n >= 20);
-    // The speed bound, 0.005 sqrt(g H) = 0.0157 m/s (0.003 m/s measured; before the
-    // dry-wall rule of mDBC, docs/physics.md, the free-surface corners reached 0.05 m/s).
+    // The speed bound, 0.005 sqrt(g H) = 0.0157 m/s (0.003 m/s measured with mDBC's
+    // dry-wall rule, which the oil-layer case switches on, physics.dry_walls = "near"; without
+    // it the free-surface corners reach 0.05 m/s: docs/physics.md).
     let vmax = summary["metrics"]["max_fluid_speed_over_outputs_m_s"]
         .as_f64()
         .unwrap();

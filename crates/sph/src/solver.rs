@@ -69,6 +69,10 @@ pub struct SolverConfig {
     pub diffusion: DensityDiffusion,
     /// Wall model.
     pub walls: WallModel,
+    /// mDBC only: dry wall particles take part in a fluid neighbour's P_a term only within
+    /// mdbc::DRY_REACH or in proportion to the pair's relative speed (docs/physics.md, "Dry
+    /// walls and the free-surface contact line"); false: as wet ones.
+    pub dry_wall_rule: bool,
     /// Fluid phases; a particle's `phase` indexes this table. Walls use phase 0's rho0.
     pub phases: Vec<Phase>,
     /// Domain: a fluid particle leaving it stops the run (m).
@@ -746,13 +750,19 @@ impl Solver {
         let p = &self.particles;
         let pc = &self.phase_const;
         let deadband = mdbc::APPROACH_DEADBAND * self.config.c0;
+        let rule = self.config.dry_wall_rule;
         (0..nb)
             .into_par_iter()
             .with_min_len(64)
             .map(|i| {
                 let sums = ctx.ghost_sums(p.pos[i] + p.ghost[i]);
                 let rho0 = pc[p.phase[i] as usize].rho0;
-                mdbc::boundary_state(&sums, p.ghost[i], rho0, p.vel[i], slip, deadband)
+                let mut b =
+                    mdbc::boundary_state(&sums, p.ghost[i], rho0, p.vel[i], slip, deadband);
+                if !rule {
+                    b.wet = 1.0;
+                }
+                b
             })
             .collect_into_vec(&mut self.wall_state);
         let phases = &self.config.phases;
