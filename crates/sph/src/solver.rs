@@ -757,8 +757,7 @@ impl Solver {
             .map(|i| {
                 let sums = ctx.ghost_sums(p.pos[i] + p.ghost[i]);
                 let rho0 = pc[p.phase[i] as usize].rho0;
-                let mut b =
-                    mdbc::boundary_state(&sums, p.ghost[i], rho0, p.vel[i], slip, deadband);
+                let mut b = mdbc::boundary_state(&sums, p.ghost[i], rho0, p.vel[i], slip, deadband);
                 if !rule {
                     b.wet = 1.0;
                 }
