@@ -8,10 +8,11 @@
 //! across the boom on the skirt's bent part (docs/boom.md, "Heave of a towed boom").
 //! Tolerances: the tow to rounding; the mean heave of boom A (vertical skirt: no vertical load
 //! from the tow) over its last heave period within the 5% of its draft; no fluid
-//! particle crossing the skirt above its tip (any crossing is a leak); no oil behind the skirt. Boom C sinks more
-//! than 5% (11% at this resolution): the test checks that its sinkage is the skirt load's, within
-//! a factor of 2 (the load model takes the pressure difference as uniform over the depth, and the
-//! tow force in this closed tank swings by +-150 N/m with its sloshing over the 2 s averaged).
+//! particle crossing the skirt above its tip (any crossing is a leak); no oil behind the skirt.
+//! Boom C sinks more than 5% (11% at this resolution): the test checks that its sinkage is the
+//! skirt load's, within a factor of 2 (the load model takes the pressure difference as uniform
+//! over the depth, and the tow force in this closed tank swings by +-150 N/m with its sloshing
+//! over the 2 s averaged).
 
 mod common;
 
@@ -71,9 +72,9 @@ fn towed(name: &str, sets: &[&str]) -> (Case, std::path::PathBuf) {
 
 /// Boom A (a vertical skirt, which the tow loads only horizontally) towed at 0.30 m/s floats at
 /// its draft: mean heave over the last heave period of an 8 s run (3 to 5 s after the ramp)
-/// within 5% of the draft. The boom rings after the ramp with its 2 s heave period, the dips
-/// falling from 30 mm to 11 mm by 6 s; a mean from 1 s after the ramp still holds most of the
-/// second dip (docs/validation.md section 16).
+/// within 5% of the draft. The boom rings after the ramp near its 2 s heave period (dips of
+/// 27 mm at 2.3 s, 11-13 mm at 4.6-6.0 s, 7 mm at 7.4 s), so a mean from 1 s after the ramp
+/// still holds the second dip (docs/validation.md section 16).
 #[test]
 fn towed_boom_floats_at_its_draft_and_holds_the_oil() {
     let (c, dir) = towed("boom_towed_a", &["boom.type=A", "time.end=8"]);

@@ -60,7 +60,7 @@ pub struct Packed {
     phase: Vec<f32>,
     nu: Vec<f32>,
     /// How wet each boundary particle's ghost node is (the boundary block only, plus `PAD`): 1
-    /// under DBC, [`BoundaryState::wet`] under mDBC.
+    /// under DBC and under mDBC without the dry-wall rule, else [`BoundaryState::wet`].
     wet: Vec<f32>,
 }
 
@@ -369,7 +369,8 @@ impl Context<'_> {
                     }
                     div += continuity::divergence_term(vol_b, dv, gw);
                     // The fluid particle's P_a counts against a boundary particle in full where
-                    // the wall is wet (always under DBC), and against a dry one only within
+                    // the wall is wet (always under DBC or without the dry-wall rule,
+                    // SolverConfig::dry_wall_rule), and against a dry one only within
                     // mdbc::DRY_REACH or as fast as mdbc::DRY_REACH_SPEED; the boundary
                     // particle's reaction uses the same share. (With wet = 1 the share is 1
                     // exactly.)
