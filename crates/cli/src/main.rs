@@ -117,11 +117,11 @@ enum Cmd {
         run: PathBuf,
     },
     /// Run a validation case and compare it with its reference (dam-break, still-water, poiseuille,
-    /// corner, channel, oil-layer, lock-exchange);
+    /// corner, channel, oil-layer, lock-exchange, floating-box, waves);
     /// exits with code 2 when the comparison is outside its tolerance.
     Validate {
-        /// Which validation: dam-break, still-water, poiseuille, corner, channel, oil-layer or
-        /// lock-exchange.
+        /// Which validation: dam-break, still-water, poiseuille, corner, channel, oil-layer,
+        /// lock-exchange, floating-box or waves.
         which: String,
         /// Run folder (default runs/validate-<which>).
         #[arg(long)]
