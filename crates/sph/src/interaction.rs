@@ -236,9 +236,6 @@ pub struct Context<'a> {
     /// 1 / the relative speed (s/m) at which a dry boundary particle takes its full share in a
     /// fluid neighbour's P_a term whatever the distance (mdbc::DRY_REACH_SPEED times c0).
     pub inv_dry_reach_speed: Real,
-    /// Whether mDBC's dry-wall rule is on (SolverConfig::dry_wall_rule under mDBC); off, every
-    /// boundary particle is wet and the neighbour loop is built without the share.
-    pub dry_rule: bool,
 }
 
 /// Eight consecutive values starting at `j`.
@@ -302,13 +299,7 @@ impl Context<'_> {
     /// (which DBC integrates) and the acceleration the fluid's pressure and viscous forces give it
     /// (m_a times that is the force on the wall, the exact reaction of what the fluid feels).
     #[inline(always)]
-    ///
-    /// `DRY` is whether mDBC's dry-wall rule is on ([`Context::dry_rule`]): without it every
-    /// boundary neighbour counts as wet, and the loop skips the share's arithmetic.
-    pub fn particle<const VISC: u8, const DIFF: u8, const WALL: bool, const DRY: bool>(
-        &self,
-        a: usize,
-    ) -> Rates {
+    pub fn particle<const VISC: u8, const DIFF: u8, const WALL: bool>(&self, a: usize) -> Rates {
         let pk = self.packed;
         let h = self.h;
         let kl = KernelLanes::new(h, self.cells.cell);
@@ -356,11 +347,7 @@ impl Context<'_> {
         let inv_reach_speed = f32x8::splat(self.inv_dry_reach_speed as f32);
         let wet_a = if WALL { f32x8::splat(pk.wet[a]) } else { one };
         // How compressed the fluid particle is, the dry-wall share's third term (0 to 1).
-        let compressed_a = if WALL || !DRY {
-            zero
-        } else {
-            f32x8::splat(pk.comp[a])
-        };
+        let compressed_a = if WALL { zero } else { f32x8::splat(pk.comp[a]) };
 
         let (mut ax, mut az) = (zero, zero);
         let mut div = zero;
@@ -413,7 +400,7 @@ impl Context<'_> {
                     // mdbc::DRY_REACH or as fast as mdbc::DRY_REACH_SPEED; the boundary
                     // particle's reaction uses the same share. (With wet = 1 the share is 1
                     // exactly.)
-                    let s = if !DRY || (fluid_block && !WALL) {
+                    let s = if fluid_block && !WALL {
                         pressure::pressure_factor(vol_b, p_a, load(&pk.press, j), inv_rho_a)
                     } else {
                         let wet = if WALL { wet_a } else { load(&pk.wet, j) };
@@ -685,14 +672,14 @@ pub fn compute_rates(
     // Boundary particles need only their continuity rate, and only under DBC; their forces are
     // computed on demand ([`boundary_accelerations`]).
     let dbc = ctx.walls == WallModel::Dbc;
-    macro_rules! run_dry {
-        ($v:expr, $d:expr, $dry:expr) => {
+    macro_rules! run {
+        ($v:expr, $d:expr) => {
             (0..n)
                 .into_par_iter()
                 .with_min_len(256)
                 .map(|i| {
                     if i >= n_bound {
-                        ctx.particle::<$v, $d, false, $dry>(i)
+                        ctx.particle::<$v, $d, false>(i)
                     } else if dbc {
                         ctx.wall_continuity(i)
                     } else {
@@ -700,15 +687,6 @@ pub fn compute_rates(
                     }
                 })
                 .collect_into_vec(out)
-        };
-    }
-    macro_rules! run {
-        ($v:expr, $d:expr) => {
-            if ctx.dry_rule {
-                run_dry!($v, $d, true)
-            } else {
-                run_dry!($v, $d, false)
-            }
         };
     }
     match (visc, diff) {
@@ -731,16 +709,9 @@ pub fn boundary_accelerations(ctx: &Context, idx: &[usize], visc: u8) -> Vec<Vec
     let run = |f: &(dyn Fn(usize) -> Rates + Sync)| -> Vec<Vector> {
         idx.par_iter().with_min_len(64).map(|&i| f(i).acc).collect()
     };
-    match (visc, ctx.dry_rule) {
-        (VISC_ARTIFICIAL, false) => {
-            run(&|i| ctx.particle::<VISC_ARTIFICIAL, DIFF_NONE, true, false>(i))
-        }
-        (VISC_ARTIFICIAL, true) => {
-            run(&|i| ctx.particle::<VISC_ARTIFICIAL, DIFF_NONE, true, true>(i))
-        }
-        (VISC_LAMINAR, false) => run(&|i| ctx.particle::<VISC_LAMINAR, DIFF_NONE, true, false>(i)),
-        (VISC_LAMINAR, true) => run(&|i| ctx.particle::<VISC_LAMINAR, DIFF_NONE, true, true>(i)),
-        (_, false) => run(&|i| ctx.particle::<VISC_LAMINAR_SPS, DIFF_NONE, true, false>(i)),
-        (_, true) => run(&|i| ctx.particle::<VISC_LAMINAR_SPS, DIFF_NONE, true, true>(i)),
+    match visc {
+        VISC_ARTIFICIAL => run(&|i| ctx.particle::<VISC_ARTIFICIAL, DIFF_NONE, true>(i)),
+        VISC_LAMINAR => run(&|i| ctx.particle::<VISC_LAMINAR, DIFF_NONE, true>(i)),
+        _ => run(&|i| ctx.particle::<VISC_LAMINAR_SPS, DIFF_NONE, true>(i)),
     }
 }

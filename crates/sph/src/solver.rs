@@ -941,7 +941,6 @@ fn context<'a>(
             (a * a * d2, 1.0 / (b * b * d2 - a * a * d2))
         },
         inv_dry_reach_speed: 1.0 / (mdbc::DRY_REACH_SPEED * config.c0),
-        dry_rule: config.dry_wall_rule && matches!(config.walls, WallModel::Mdbc(_)),
     }
 }
 
