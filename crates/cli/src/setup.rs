@@ -694,6 +694,46 @@ pub fn build(c: &Case) -> Result<Setup> {
     // Lattice points closer than dp/2 to a wall face (a sloping or curved wall crosses the
     // lattice) would sit on the wall's particles: they are left out.
     let surfaces: Vec<Surface> = c.geometry.wall.iter().map(wall_surface).collect();
+    // A moving body with a face lying on a wall's face (a paddle standing on the floor) leaves a
+    // seam between its particles and the wall's; at coefh 1.5 the fluid at a paddle's foot was
+    // drawn into it on a backstroke (docs/validation.md, section 15).
+    for (b, o) in all_bodies.iter().zip(&outlines) {
+        if [&b.x, &b.z, &b.rotation]
+            .iter()
+            .all(|d| matches!(d, DofSpec::Locked))
+        {
+            continue;
+        }
+        for k in 0..o.len() {
+            let (p, q) = (o[k], o[(k + 1) % o.len()]);
+            if (q - p).length() < 2.0 * dp {
+                continue;
+            }
+            let on_wall = surfaces.iter().position(|s| {
+                (0..=8).all(|m| {
+                    let x = p + (q - p) * (m as f64 / 8.0);
+                    s.nearest(x).is_some_and(|(_, d)| d < 1e-6 * dp)
+                })
+            });
+            if let Some(wi) = on_wall {
+                let thick = match &c.geometry.wall[wi] {
+                    WallShape::Tank { layers, .. }
+                    | WallShape::Polyline { layers, .. }
+                    | WallShape::Arc { layers, .. } => format!("{} m", len(*layers as f64 * dp)),
+                    WallShape::Box { .. } => "the wall's thickness".into(),
+                };
+                warnings.push(format!(
+                    "bodies.{}: its face from ({}, {}) to ({}, {}) m lies on geometry.wall[{wi}]'s face; as the body moves, fluid can be drawn into the seam between them (it was in the waves case at coefh 1.5: docs/validation.md, section 15): let the body reach through the wall instead, by {thick} or more (a paddle on the floor: its min z that far below the floor's face)",
+                    b.name,
+                    len(p.x),
+                    len(p.y),
+                    len(q.x),
+                    len(q.y)
+                ));
+                break;
+            }
+        }
+    }
     let before = fluid_unique.len();
     fluid_unique.retain(|(p, _)| {
         surfaces
@@ -881,17 +921,47 @@ pub fn build(c: &Case) -> Result<Setup> {
         object: object as u16,
     };
     let wall_pos: Vec<Vector> = wall_pts.iter().map(|x| x.0).collect();
-    // Wall ghosts see the bodies' particles and faces too: a floor particle under a paddle
-    // standing on the floor mirrors into the paddle, so it takes the paddle's face instead and
-    // its ghost lands in the fluid beside it, as a tank's corner particle's does.
+    // The box that holds every particle: a ghost node outside it (below a floor, past a paddle
+    // sunk into the floor) would see no fluid.
+    let region = wall_pos
+        .iter()
+        .chain(body_pts.iter().flatten())
+        .chain(fluid.iter().map(|f| &f.pos))
+        .fold(
+            (
+                Vector::splat(f64::INFINITY),
+                Vector::splat(f64::NEG_INFINITY),
+            ),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
+    // Wall ghosts: each wall particle mirrors across the walls' own faces, as if there were no
+    // bodies, unless that mirror lands in a body: then they see the bodies' particles and faces
+    // too (a floor particle under a paddle standing on the floor mirrors into the paddle, so it
+    // takes the paddle's face instead and its ghost lands in the fluid beside it, as a tank's
+    // corner particle's does). A wall particle inside a body (the floor under a paddle that
+    // reaches through it) keeps its own mirror: the body uncovers it when it moves away, and
+    // while covered its ghost lies in the body and sees little fluid.
     let ghosts = {
+        let own = ghost_offsets(&wall_pos, &surfaces, dp, region);
+        let mut in_body = PointHash::new(dp);
+        body_pts.iter().flatten().for_each(|p| in_body.insert(*p));
         let mut all = wall_pos.clone();
         body_pts.iter().for_each(|b| all.extend_from_slice(b));
         let mut faces = surfaces.clone();
         faces.extend(body_faces.iter().cloned());
-        let mut g = ghost_offsets(&all, &faces, dp);
-        g.truncate(wall_pos.len());
-        g
+        let seen = ghost_offsets(&all, &faces, dp, region);
+        wall_pos
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let inside = polys.iter().any(|o| inside_polygon(*p, o));
+                if inside || in_body.near(*p + own[i], 0.75 * dp).is_none() {
+                    own[i]
+                } else {
+                    seen[i]
+                }
+            })
+            .collect::<Vec<_>>()
     };
     let mut bound: Vec<ParticleInit> = wall_pts
         .iter()
@@ -908,7 +978,7 @@ pub fn build(c: &Case) -> Result<Setup> {
         let pts = &body_pts[bi];
         let mut all = wall_pos.clone();
         all.extend_from_slice(pts);
-        let ghosts = ghost_offsets(&all, std::slice::from_ref(&body_faces[bi]), dp)
+        let ghosts = ghost_offsets(&all, std::slice::from_ref(&body_faces[bi]), dp, region)
             [wall_pos.len()..]
             .to_vec();
         let (area, centroid, j) = polygon_properties(&outlines[bi]);
@@ -1201,6 +1271,37 @@ mod tests {
         for i in p.fluid_range() {
             assert!(p.pos[i].length() <= 0.3 - 0.5 * c.dp + 1e-9);
         }
+    }
+
+    /// The `waves` case's paddle reaches through the floor: the floor particles under it and in
+    /// front of it mirror straight up across the floor's face (the backstroke uncovers those
+    /// under it), and the paddle's wetted front column mirrors across its front face.
+    #[test]
+    fn floor_under_and_beside_the_sunk_paddle_mirrors_up() {
+        let c = crate::case::load(&crate::case::source("waves").unwrap(), &[]).unwrap();
+        let s = build(&c).unwrap();
+        let p = &s.particles;
+        let dp = c.dp;
+        let mut under = 0;
+        for i in 0..p.n_bound {
+            let (x, z) = (p.pos[i].x, p.pos[i].y);
+            if p.kind[i] == Kind::Wall && z < 0.0 && x > -0.1 && x < 0.1 {
+                let g = p.pos[i] + p.ghost[i];
+                assert!(
+                    (g.x - x).abs() < 1e-9 && (g.y + z).abs() < 1e-9,
+                    "floor particle ({x}, {z}): ghost {g}"
+                );
+                under += usize::from(x < 0.0);
+            }
+            if p.kind[i] == Kind::Body && (x + 0.5 * dp).abs() < 1e-9 && z > 0.0 && z < 0.5 {
+                let g = p.pos[i] + p.ghost[i];
+                assert!(
+                    (g.x - 0.5 * dp).abs() < 1e-9 && (g.y - z).abs() < 1e-9,
+                    "paddle particle ({x}, {z}): ghost {g}"
+                );
+            }
+        }
+        assert_eq!(under, 5 * 3, "floor particles under the paddle");
     }
 
     /// `show` prints a case that reads back to the same case.

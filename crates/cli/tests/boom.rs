@@ -189,6 +189,8 @@ fn dry_wall_rule_survives_the_paddle_seam() {
             "boom.type=B",
             "boom.speed=0.5",
             "physics.dry_walls=near",
+            // The paddle standing on the floor (the case's reaches through it), as in that run.
+            "bodies.0.min=[-0.24, 0.0]",
             "time.end=13",
             "time.output=0.5",
         ],

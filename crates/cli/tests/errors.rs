@@ -368,3 +368,30 @@ fn walls_thinner_than_the_kernel_are_warned_about() {
         );
     }
 }
+
+/// A moving body standing on a wall's face (a paddle on the floor) is warned about: the seam
+/// between them drew water under the paddle at coefh 1.5 (docs/validation.md, section 15). The
+/// built-in paddles reach through the floor; a locked body on the floor is no concern.
+#[test]
+fn a_moving_body_standing_on_a_wall_is_warned_about() {
+    let seams = |name: &str, sets: &[&str]| {
+        let c = common::builtin(name, sets);
+        let s = boomsph::setup::build(&c).unwrap();
+        s.warnings
+            .into_iter()
+            .filter(|w| w.contains("seam"))
+            .collect::<Vec<_>>()
+    };
+    assert!(seams("waves", &[]).is_empty());
+    assert!(seams("boom", &[]).is_empty());
+    let w = seams("waves", &["bodies.0.min=[-0.1, 0.0]"]);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].contains("bodies.paddle")
+            && w[0].contains("geometry.wall[0]")
+            && w[0].contains("0.0600 m"),
+        "{}",
+        w[0]
+    );
+    assert!(seams("waves", &["bodies.0.min=[-0.1, 0.0]", "bodies.0.x=locked"]).is_empty());
+}

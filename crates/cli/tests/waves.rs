@@ -8,7 +8,8 @@
 //! Tolerances (the issue's): wavelength within 3% of the dispersion relation, reflection
 //! coefficient under 10% with the damping zone; the paddle's motion is the Biesel stroke to
 //! rounding. NOT checked here: the incident height within 5%. At this resolution the
-//! height between 1 and 5/3 L is 5.5% low (0.0378 m; 6.5% at dp = 0.025; the waves lose height
+//! height between 1 and 5/3 L is 6.0% low (0.0376 m with the paddle reaching through the floor,
+//! 0.0378 m standing on it; 6.5% at dp = 0.025; the waves lose height
 //! as they travel, 2% per wavelength at dp = 0.02; at coefh 1.5 the loss is halved:
 //! docs/validation.md section 15), so the height criterion is not met at CI resolution and is
 //! left to the ignored full-resolution test below, which does not pass yet either (5.5% low at

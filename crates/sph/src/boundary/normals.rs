@@ -8,7 +8,8 @@
 //! through the corner into the fluid; at a corner of the wall (a step's edge) q lies on one of
 //! the two faces and the mirror lands in the fluid beside it. Where several walls meet (a slope
 //! laid on a tank floor), the nearest face can be buried inside another wall; a ghost node that
-//! lands among boundary particles (closer than 0.75 dp to one) is then rejected in favour of the
+//! lands among boundary particles (closer than 0.75 dp to one) or outside the box that holds all
+//! the particles (more than dp/2 beyond it: below a floor) is then rejected in favour of the
 //! next-nearest face (any segment or arc of any wall or body), if that lies within 1.5 dp of the
 //! nearest. A particle with no such face
 //! keeps the nearest one; mDBC gives it rho0 if its ghost sees no fluid.
@@ -158,13 +159,22 @@ impl PointHash {
 }
 
 /// Offsets from every boundary particle at `pos` to its ghost node (m), for walls with faces
-/// `surfaces` and particle spacing `dp` (m). See the module documentation for the rules.
-pub fn ghost_offsets(pos: &[Vector], surfaces: &[Surface], dp: Real) -> Vec<Vector> {
+/// `surfaces` and particle spacing `dp` (m); `region` (lower-left and upper-right corners, m) is
+/// the box that holds all the case's particles, outside which a mirror does not count as clear.
+/// See the module documentation for the rules.
+pub fn ghost_offsets(
+    pos: &[Vector],
+    surfaces: &[Surface],
+    dp: Real,
+    region: (Vector, Vector),
+) -> Vec<Vector> {
     let mut grid = PointHash::new(dp);
     for p in pos {
         grid.insert(*p);
     }
-    let clear = |g: Vector| grid.near(g, 0.75 * dp).is_none();
+    let (lo, hi) = (region.0 - 0.5 * dp, region.1 + 0.5 * dp);
+    let clear =
+        |g: Vector| g.cmpge(lo).all() && g.cmple(hi).all() && grid.near(g, 0.75 * dp).is_none();
     pos.iter()
         .map(|&p| {
             // Every piece of every face is a candidate: the next-nearest face may be another
@@ -222,6 +232,58 @@ mod tests {
         assert!((b.nearest(Vector::new(2.0, 2.0)) - q).length() < 1e-12);
     }
 
+    /// A paddle reaching through a floor (particles overlapping the floor's): no ghost node is
+    /// put below the floor through the paddle's bottom corner (outside the particles' box), and
+    /// the paddle's wetted front column mirrors across its front face into the water.
+    #[test]
+    fn no_ghost_below_the_floor_beside_a_sunk_paddle() {
+        let dp = 0.1;
+        let mut pos = vec![];
+        // Floor: 4 rows under z = 0, from x = -1 to 1.
+        for i in -10..10 {
+            for j in -4..0 {
+                pos.push(Vector::new((i as Real + 0.5) * dp, (j as Real + 0.5) * dp));
+            }
+        }
+        let n_floor = pos.len();
+        // Paddle: x in [-0.5, 0], z in [-0.4, 1.0], on the same lattice.
+        for i in -5..0 {
+            for j in -4..10 {
+                pos.push(Vector::new((i as Real + 0.5) * dp, (j as Real + 0.5) * dp));
+            }
+        }
+        let floor = Surface::polyline(&[Vector::new(-1.0, 0.0), Vector::new(1.0, 0.0)], false);
+        let paddle = Surface::polyline(
+            &[
+                Vector::new(-0.5, -0.4),
+                Vector::new(0.0, -0.4),
+                Vector::new(0.0, 1.0),
+                Vector::new(-0.5, 1.0),
+            ],
+            true,
+        );
+        let region = (Vector::new(-0.95, -0.35), Vector::new(0.95, 1.0));
+        let g = ghost_offsets(&pos, &[floor, paddle.clone()], dp, region);
+        // The floor's bottom-row particle beside the paddle's bottom corner: its mirror through
+        // the corner, (-0.05, -0.45), lies below the particles' box.
+        let i = pos[..n_floor]
+            .iter()
+            .position(|p| (p.x - 0.05).abs() < 1e-9 && (p.y + 0.35).abs() < 1e-9)
+            .unwrap();
+        let gh = pos[i] + g[i];
+        assert!(gh.y > -0.4 + 1e-9, "ghost {gh} below the floor");
+        let gp = ghost_offsets(&pos, &[paddle], dp, region);
+        for (p, o) in pos.iter().zip(&gp).skip(n_floor) {
+            if (p.x + 0.05).abs() < 1e-9 && p.y > 0.0 && p.y < 0.9 {
+                let gh = *p + *o;
+                assert!(
+                    (gh.x - 0.05).abs() < 1e-12 && (gh.y - p.y).abs() < 1e-12,
+                    "{p} -> {gh}"
+                );
+            }
+        }
+    }
+
     /// A tank's corner block: floor and side particles mirror across their faces, the corner
     /// particles through the corner point; every ghost node lands in the fluid (x > 0, z > 0).
     #[test]
@@ -239,7 +301,7 @@ mod tests {
                 }
             }
         }
-        let g = ghost_offsets(&pos, &[surf], dp);
+        let g = ghost_offsets(&pos, &[surf], dp, (Vector::splat(-0.3), Vector::splat(1.0)));
         for (p, o) in pos.iter().zip(&g) {
             let gh = *p + *o;
             assert!(gh.x > 0.0 && gh.y > 0.0, "{p} -> {gh}");
