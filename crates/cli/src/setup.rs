@@ -1301,7 +1301,7 @@ mod tests {
                 );
             }
         }
-        assert_eq!(under, 5 * 3, "floor particles under the paddle");
+        assert_eq!(under, 5 * 4, "floor particles under the paddle");
     }
 
     /// `show` prints a case that reads back to the same case.

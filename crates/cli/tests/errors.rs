@@ -317,12 +317,19 @@ fn walls_thinner_than_the_kernel_are_warned_about() {
             .filter(|w| w.contains("layer(s) of particles"))
             .collect::<Vec<_>>()
     };
+    // The case: coefh 1.5 with 4 layers.
     assert!(warned(&[]).is_empty());
     let w = warned(&["physics.coefh=2.0"]);
     assert_eq!(w.len(), 2, "{w:?}");
     assert!(w[0].contains("geometry.wall[0]") && w[0].contains("use layers = 5"));
     assert!(w[1].contains("bodies[0] (paddle)"));
-    assert!(warned(&["physics.coefh=1.5"])[0].contains("use layers = 4"));
+    assert!(warned(&["geometry.wall.0.layers=3"])[0].contains("use layers = 4"));
+    assert!(warned(&[
+        "physics.coefh=1.2",
+        "geometry.wall.0.layers=3",
+        "bodies.0.layers=3"
+    ])
+    .is_empty());
     // The 0.1 m paddle is 3 dp thick at dp = 1/30, less than 2h - dp = 3.24 dp at coefh 1.5.
     let c = common::builtin(
         "waves",
@@ -371,7 +378,8 @@ fn walls_thinner_than_the_kernel_are_warned_about() {
 
 /// A moving body standing on a wall's face (a paddle on the floor) is warned about: the seam
 /// between them drew water under the paddle at coefh 1.5 (docs/validation.md, section 15). The
-/// built-in paddles reach through the floor; a locked body on the floor is no concern.
+/// built-in paddles reach through the floor (the waves case's floor is 4 layers, 0.08 m); a
+/// locked body on the floor is no concern.
 #[test]
 fn a_moving_body_standing_on_a_wall_is_warned_about() {
     let seams = |name: &str, sets: &[&str]| {
@@ -389,7 +397,7 @@ fn a_moving_body_standing_on_a_wall_is_warned_about() {
     assert!(
         w[0].contains("bodies.paddle")
             && w[0].contains("geometry.wall[0]")
-            && w[0].contains("0.0600 m"),
+            && w[0].contains("0.0800 m"),
         "{}",
         w[0]
     );

@@ -7,28 +7,40 @@
 //! Reference: linear theory (the dispersion relation; Biesel's transfer function for the stroke).
 //! Tolerances (the issue's): wavelength within 3% of the dispersion relation, reflection
 //! coefficient under 10% with the damping zone; the paddle's motion is the Biesel stroke to
-//! rounding. NOT checked here: the incident height within 5%. At this resolution the
-//! height between 1 and 5/3 L is 6.0% low (0.0376 m with the paddle reaching through the floor,
-//! 0.0378 m standing on it; 6.5% at dp = 0.025; the waves lose height
-//! as they travel, 2% per wavelength at dp = 0.02; at coefh 1.5 the loss is halved:
-//! docs/validation.md section 15), so the height criterion is not met at CI resolution and is
-//! left to the ignored full-resolution test below, which does not pass yet either (5.5% low at
-//! dp = 0.02; T = 1.0 s: 11.5%, 5.8% at coefh 1.5). The run prints the height for the record.
+//! rounding. NOT checked here: the incident height within 5%. At this resolution (and
+//! the core's coefh 1.2, set here; the case's 1.5 does not help at dp = 1/30) the height between
+//! 1 and 5/3 L is 6.0% low (0.0376 m with the paddle reaching through the floor, 0.0378 m
+//! standing on it; 6.5% at dp = 0.025; the waves lose height as they travel, 2% per wavelength
+//! at dp = 0.02 and coefh 1.2, about 1% at coefh 1.5: docs/validation.md section 15), so the
+//! height criterion is left to the ignored full-resolution test below (dp = 0.02, the case's
+//! coefh 1.5: T = 1.5 s 3.2% low). The run prints the height for the record.
 
 mod common;
 
-fn flume(period: f64, from: f64, to: f64, dp: &str) -> boomsph::case::Case {
+fn flume(period: f64, from: f64, to: f64, extra: &[&str]) -> boomsph::case::Case {
     let sets = boomsph::validate_bodies::flume_sets(0.04, period, from, to);
     let mut all: Vec<&str> = sets.iter().map(|s| s.as_str()).collect();
-    all.push(dp);
     all.push("time.output=0.5");
+    all.extend_from_slice(extra);
     common::builtin("waves", &all)
 }
 
 #[test]
 fn piston_waves_have_the_dispersion_wavelength_and_little_reflection() {
     let (from, to) = (1.0, 5.0 / 3.0);
-    let c = flume(1.0, from, to, "dp=0.03333333333333333");
+    // The core's kernel, coefh 1.2, and the 3 layers it needs: the case's coefh 1.5 does not
+    // help at dp = 1/30 (docs/validation.md, section 15).
+    let c = flume(
+        1.0,
+        from,
+        to,
+        &[
+            "dp=0.03333333333333333",
+            "physics.coefh=1.2",
+            "geometry.wall.0.layers=3",
+            "bodies.0.layers=3",
+        ],
+    );
     let dir = common::run_dir("waves_T1");
     let s = common::run_case(&c, &dir, 2, false);
     assert_eq!(s["status"], "finished");
@@ -71,13 +83,14 @@ fn piston_waves_have_the_dispersion_wavelength_and_little_reflection() {
     );
 }
 
-/// The validation 3 for T = 1.5 s at dp = 0.02 (about an hour on 2 cores):
-/// `cargo test --release --test waves -- --ignored`. It fails at present: the incident height is
-/// 5.5% low (docs/validation.md, section 15).
+/// The validation 3 for T = 1.5 s at dp = 0.02 with the case's coefh 1.5 and 4 layers
+/// (about 15 minutes on 2 cores): `cargo test --release --test waves -- --ignored`. It passes
+/// since the case's paddle reaches through the floor (3.2% low; T = 2.0 s 2.5% low; T = 1.0 s,
+/// not run here, 5.4% low: docs/validation.md, section 15).
 #[test]
 #[ignore]
 fn piston_wave_height_full_resolution() {
-    let c = flume(1.5, 2.0, 4.0, "dp=0.02");
+    let c = flume(1.5, 2.0, 4.0, &["dp=0.02"]);
     let dir = common::run_dir("waves_T1.5_full");
     common::run_case(&c, &dir, rayon::current_num_threads(), false);
     let w = boomsph::validate_bodies::waves(&dir).unwrap();
