@@ -379,6 +379,18 @@ pub enum WallShape {
     },
 }
 
+impl WallShape {
+    /// The wall's particle layers, None for a filled box.
+    pub fn layers(&self) -> Option<u32> {
+        match self {
+            WallShape::Tank { layers, .. }
+            | WallShape::Polyline { layers, .. }
+            | WallShape::Arc { layers, .. } => Some(*layers),
+            WallShape::Box { .. } => None,
+        }
+    }
+}
+
 /// A rigid body made of boundary particles: a `box` (`min`, `max`) or a `polygon` (`points`),
 /// filled with particles on the dp lattice, or only `layers` rows deep; or a `polyline`
 /// (`points` along its centre line) of `thickness`, a thin plate or skirt, with rows of particles

@@ -471,13 +471,8 @@ pub fn build(c: &Case) -> Result<Setup> {
         }
     };
     for (i, w) in c.geometry.wall.iter().enumerate() {
-        match w {
-            WallShape::Tank { layers, .. }
-            | WallShape::Polyline { layers, .. }
-            | WallShape::Arc { layers, .. } => {
-                thin(format!("geometry.wall[{i}]"), *layers, &mut warnings)
-            }
-            WallShape::Box { .. } => {}
+        if let Some(layers) = w.layers() {
+            thin(format!("geometry.wall[{i}]"), layers, &mut warnings)
         }
     }
     for (i, b) in c.bodies.iter().enumerate() {
@@ -716,12 +711,10 @@ pub fn build(c: &Case) -> Result<Setup> {
                 })
             });
             if let Some(wi) = on_wall {
-                let thick = match &c.geometry.wall[wi] {
-                    WallShape::Tank { layers, .. }
-                    | WallShape::Polyline { layers, .. }
-                    | WallShape::Arc { layers, .. } => format!("{} m", len(*layers as f64 * dp)),
-                    WallShape::Box { .. } => "the wall's thickness".into(),
-                };
+                let thick = c.geometry.wall[wi].layers().map_or_else(
+                    || "the wall's thickness".to_string(),
+                    |l| format!("{} m", len(l as f64 * dp)),
+                );
                 warnings.push(format!(
                     "bodies.{}: its face from ({}, {}) to ({}, {}) m lies on geometry.wall[{wi}]'s face; as the body moves, fluid can be drawn into the seam between them (it was in the waves case at coefh 1.5: docs/validation.md, section 15): let the body reach through the wall instead, by {thick} or more (a paddle on the floor: its min z that far below the floor's face)",
                     b.name,

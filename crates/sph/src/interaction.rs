@@ -129,7 +129,8 @@ impl Packed {
                     crate::boundary::mdbc::compression_share(p.rho[i], eos(i).rho0) as f32
                 }
             });
-        } else {
+        } else if self.comp.len() != n + PAD {
+            // All zeros, set once (the rule does not change during a run).
             self.comp.clear();
             self.comp.resize(n + PAD, 0.0);
         }
