@@ -317,9 +317,13 @@ fn walls_thinner_than_the_kernel_are_warned_about() {
             .filter(|w| w.contains("layer(s) of particles"))
             .collect::<Vec<_>>()
     };
-    // The case: coefh 1.5 with 4 layers.
+    // The case: coefh 1.75 with 5 layers (4 would do by this rule).
     assert!(warned(&[]).is_empty());
-    let w = warned(&["physics.coefh=2.0"]);
+    let w = warned(&[
+        "physics.coefh=2.0",
+        "geometry.wall.0.layers=4",
+        "bodies.0.layers=4",
+    ]);
     assert_eq!(w.len(), 2, "{w:?}");
     assert!(w[0].contains("geometry.wall[0]") && w[0].contains("use layers = 5"));
     assert!(w[1].contains("bodies[0] (paddle)"));
@@ -378,7 +382,7 @@ fn walls_thinner_than_the_kernel_are_warned_about() {
 
 /// A moving body standing on a wall's face (a paddle on the floor) is warned about: the seam
 /// between them drew water under the paddle at coefh 1.5 (docs/validation.md, section 15). The
-/// built-in paddles reach through the floor (the waves case's floor is 4 layers, 0.08 m); a
+/// built-in paddles reach through the floor (the waves case's floor is 5 layers, 0.10 m); a
 /// locked body on the floor is no concern.
 #[test]
 fn a_moving_body_standing_on_a_wall_is_warned_about() {
@@ -397,7 +401,7 @@ fn a_moving_body_standing_on_a_wall_is_warned_about() {
     assert!(
         w[0].contains("bodies.paddle")
             && w[0].contains("geometry.wall[0]")
-            && w[0].contains("0.0800 m"),
+            && w[0].contains("0.1000 m"),
         "{}",
         w[0]
     );

@@ -8,12 +8,13 @@
 //! Tolerances (the issue's): wavelength within 3% of the dispersion relation, reflection
 //! coefficient under 10% with the damping zone; the paddle's motion is the Biesel stroke to
 //! rounding. NOT checked here: the incident height within 5%. At this resolution (and
-//! the core's coefh 1.2, set here; the case's 1.5 does not help at dp = 1/30) the height between
+//! the core's coefh 1.2, set here; a larger kernel did not help at dp = 1/30) the height between
 //! 1 and 5/3 L is 6.0% low (0.0376 m with the paddle reaching through the floor, 0.0378 m
-//! standing on it; 6.5% at dp = 0.025; the waves lose height as they travel, 2% per wavelength
-//! at dp = 0.02 and coefh 1.2, about 1% at coefh 1.5: docs/validation.md section 15), so the
-//! height criterion is left to the ignored full-resolution test below (dp = 0.02, the case's
-//! coefh 1.5: T = 1.5 s 3.2% low). The run prints the height for the record.
+//! standing on it; 6.5% at dp = 0.025; the waves lose height as they travel, 2.5% per wavelength
+//! at dp = 0.02 and coefh 1.2, a few tenths of a per cent at the case's coefh 1.75:
+//! docs/validation.md section 15), so the height criterion is left to the ignored
+//! full-resolution test below (dp = 0.02, the case's coefh 1.75: T = 1.0 s 2.3% low). The run
+//! prints the height for the record.
 
 mod common;
 
@@ -28,8 +29,8 @@ fn flume(period: f64, from: f64, to: f64, extra: &[&str]) -> boomsph::case::Case
 #[test]
 fn piston_waves_have_the_dispersion_wavelength_and_little_reflection() {
     let (from, to) = (1.0, 5.0 / 3.0);
-    // The core's kernel, coefh 1.2, and the 3 layers it needs: the case's coefh 1.5 does not
-    // help at dp = 1/30 (docs/validation.md, section 15).
+    // The core's kernel, coefh 1.2, and the 3 layers it needs: a larger kernel did not help at
+    // dp = 1/30 (docs/validation.md, section 15).
     let c = flume(
         1.0,
         from,
@@ -83,15 +84,15 @@ fn piston_waves_have_the_dispersion_wavelength_and_little_reflection() {
     );
 }
 
-/// The validation 3 for T = 1.5 s at dp = 0.02 with the case's coefh 1.5 and 4 layers
-/// (about 15 minutes on 2 cores): `cargo test --release --test waves -- --ignored`. It passes
-/// since the case's paddle reaches through the floor (3.2% low; T = 2.0 s 2.5% low; T = 1.0 s,
-/// not run here, 5.4% low: docs/validation.md, section 15).
+/// The validation 3 for T = 1.0 s, the shortest and most damped of its waves, at
+/// dp = 0.02 with the case's coefh 1.75 and 5 layers (about 12 minutes on one core):
+/// `cargo test --release --test waves -- --ignored`. 2.3% low (T = 1.5 s 1.9%, T = 2.0 s in
+/// docs/validation.md, section 15; at coefh 1.5 T = 1.0 s was 5.4% low).
 #[test]
 #[ignore]
 fn piston_wave_height_full_resolution() {
-    let c = flume(1.5, 2.0, 4.0, &["dp=0.02"]);
-    let dir = common::run_dir("waves_T1.5_full");
+    let c = flume(1.0, 2.0, 4.0, &["dp=0.02"]);
+    let dir = common::run_dir("waves_T1.0_full");
     common::run_case(&c, &dir, rayon::current_num_threads(), false);
     let w = boomsph::validate_bodies::waves(&dir).unwrap();
     let h_err = (w.incident_height / w.target.height - 1.0).abs();
