@@ -194,4 +194,90 @@ mod tests {
             "coefh 1.2: {one}, {alternate}"
         );
     }
+
+    /// The same question over every displacement wave (docs/validation.md sections 5 and 10;
+    /// `scripts/lattice_stability.py` prints the table): a lattice under uniform pressure is stable
+    /// where the dynamical matrix D(k) = sum_b (1 - cos k.r_b) Hess W(r_b) is positive for every
+    /// wave vector k. Compression (displacement along k) is held by the equation of state, left out
+    /// here by a large stiffness along k, so this is the shear branch. The smallest eigenvalue over
+    /// a 40 x 40 grid of the Brillouin zone, relative to sum |W''|: the square lattice is stable at
+    /// coefh 1.75 and not at 1.0 (weakly, -9e-4), 1.2 (-1e-2) or 1.5 (-5e-3); the hexagonal one (the
+    /// same area per particle) is stable at 1.0 and 1.2. Still water shows the same: the bulk
+    /// rearranges at 1.2 and 1.5 within two seconds and stays put at 1.75.
+    #[test]
+    fn lattice_stability_under_pressure_by_coefh() {
+        let smallest = |hexagonal: bool, coefh: Real| {
+            let k = Wendland::new(coefh * 2f64.sqrt());
+            let (a1, a2) = if hexagonal {
+                let s = (2.0 / 3f64.sqrt()).sqrt();
+                (
+                    Vector::new(s, 0.0),
+                    Vector::new(0.5 * s, 0.5 * 3f64.sqrt() * s),
+                )
+            } else {
+                (Vector::new(1.0, 0.0), Vector::new(0.0, 1.0))
+            };
+            // Hessians of W at the neighbours (finite differences of W on the unit lattice).
+            let e = 1e-4;
+            let w = |x: Real, z: Real| k.w((x * x + z * z).sqrt());
+            let mut nb = Vec::new();
+            let mut scale = 0.0;
+            for i in -8i32..=8 {
+                for j in -8i32..=8 {
+                    let r = a1 * i as Real + a2 * j as Real;
+                    if (i, j) == (0, 0) || r.length() >= k.support() {
+                        continue;
+                    }
+                    let (x, z) = (r.x, r.y);
+                    let hxx = (w(x + e, z) - 2.0 * w(x, z) + w(x - e, z)) / (e * e);
+                    let hzz = (w(x, z + e) - 2.0 * w(x, z) + w(x, z - e)) / (e * e);
+                    let hxz = (w(x + e, z + e) - w(x + e, z - e) - w(x - e, z + e)
+                        + w(x - e, z - e))
+                        / (4.0 * e * e);
+                    let u = r / r.length();
+                    scale += (u.x * u.x * hxx + 2.0 * u.x * u.y * hxz + u.y * u.y * hzz).abs();
+                    nb.push((r, hxx, hxz, hzz));
+                }
+            }
+            // Reciprocal vectors b_i . a_j = 2 pi delta_ij.
+            let det = a1.x * a2.y - a1.y * a2.x;
+            let tau = std::f64::consts::TAU;
+            let b1 = Vector::new(a2.y, -a2.x) * (tau / det);
+            let b2 = Vector::new(-a1.y, a1.x) * (tau / det);
+            let n = 40;
+            let mut least = Real::INFINITY;
+            for f1 in 0..n {
+                for f2 in 0..n {
+                    let q = b1 * (f1 as Real / n as Real) + b2 * (f2 as Real / n as Real);
+                    let (mut dxx, mut dxz, mut dzz) = (0.0, 0.0, 0.0);
+                    for (r, hxx, hxz, hzz) in &nb {
+                        let c = 1.0 - q.dot(*r).cos();
+                        dxx += c * hxx;
+                        dxz += c * hxz;
+                        dzz += c * hzz;
+                    }
+                    let ql = q.length();
+                    if ql > 0.0 {
+                        let big = 1e3 * scale / (ql * ql);
+                        dxx += big * q.x * q.x;
+                        dxz += big * q.x * q.y;
+                        dzz += big * q.y * q.y;
+                    }
+                    let mean = 0.5 * (dxx + dzz);
+                    let lam = mean - (0.25 * (dxx - dzz).powi(2) + dxz * dxz).sqrt();
+                    least = least.min(lam / scale);
+                }
+            }
+            least
+        };
+        let stable = -1e-6;
+        assert!(smallest(false, 1.75) > stable, "square, 1.75");
+        let sq10 = smallest(false, 1.0);
+        assert!(sq10 < stable && sq10 > -2e-3, "square, 1.0: {sq10}");
+        let sq12 = smallest(false, 1.2);
+        assert!(sq12 < -5e-3, "square, 1.2: {sq12}");
+        assert!(smallest(false, 1.5) < -2e-3, "square, 1.5");
+        assert!(smallest(true, 1.0) > stable, "hexagonal, 1.0");
+        assert!(smallest(true, 1.2) > stable, "hexagonal, 1.2");
+    }
 }
