@@ -1294,7 +1294,10 @@ mod tests {
                 );
             }
         }
-        assert_eq!(under, 5 * 4, "floor particles under the paddle");
+        // Five columns under the 0.1 m paddle, every layer of the floor (the paddle reaches
+        // through all of them).
+        let layers = c.geometry.wall[0].layers().unwrap() as usize;
+        assert_eq!(under, 5 * layers, "floor particles under the paddle");
     }
 
     /// `show` prints a case that reads back to the same case.
