@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Stability of a particle lattice under a uniform positive pressure P with boomsph's symmetric
-pressure term and the Wendland C2 kernel (docs/validation.md, sections 10 and 15).
+pressure term and the Wendland C2 kernel (docs/validation.md, sections 5 and 10; the unit test
+`kernel::tests::lattice_stability_under_pressure_by_coefh` checks the same figures in CI).
 
 Under a uniform P the pressure term is the force of the potential U = (2 P m^2 / rho^2) sum over
 pairs of W(r_ab), so a lattice is stable against a displacement wave of wave vector k only where
