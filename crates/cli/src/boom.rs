@@ -354,7 +354,7 @@ pub fn lattice_water_level(c: &Case, x: Real) -> Option<Real> {
         .iter()
         .filter_map(|f| match f {
             FluidShape::Box { min, max, .. } if min[0] <= x && x <= max[0] => {
-                let n = ((max[1] - min[1]) / c.dp + 1e-9).floor();
+                let n = crate::setup::lattice_cells(max[1] - min[1], c.dp) as Real;
                 Some(min[1] + n * c.dp)
             }
             _ => None,

@@ -84,7 +84,7 @@ fn body_points(b: &Body, dp: Real) -> Vec<Vector> {
     let face = Surface::polyline(&pts, true);
     let (lo, hi) = bounds(&poly);
     let mut out = Vec::new();
-    let n = ((hi - lo) / dp + Vector::splat(1e-9)).ceil();
+    let n = ((hi - lo) / dp - Vector::splat(1e-6)).ceil();
     for i in 0..n.x as i64 {
         for j in 0..n.y as i64 {
             let p = lo + Vector::new((i as Real + 0.5) * dp, (j as Real + 0.5) * dp);
@@ -150,6 +150,19 @@ fn len(x: f64) -> String {
         format!("{x:.4}")
     } else {
         format!("{x:.3e}")
+    }
+}
+
+/// The number of whole lattice cells of side `dp` (m) in a length `len` (m): a length within
+/// 1e-6 cells of a whole number counts as that number, so a spacing typed to a dozen digits
+/// (dp = 0.0166666666667 for 1/60) still fills a 12 m tank to its wall (720 columns, not 719
+/// and a gap of one spacing), and any other length is rounded down.
+pub fn lattice_cells(len: Real, dp: Real) -> i64 {
+    let n = len / dp;
+    if (n - n.round()).abs() <= 1e-6 {
+        n.round() as i64
+    } else {
+        n.floor() as i64
     }
 }
 
@@ -554,8 +567,8 @@ pub fn build(c: &Case) -> Result<Setup> {
                 surface,
             } => {
                 let (lo, hi) = (v(*min), v(*max));
-                let nx = ((hi.x - lo.x) / dp + 1e-9).floor() as i64;
-                let nz = ((hi.y - lo.y) / dp + 1e-9).floor() as i64;
+                let nx = lattice_cells(hi.x - lo.x, dp);
+                let nz = lattice_cells(hi.y - lo.y, dp);
                 let fx = (hi.x - lo.x) / dp;
                 let fz = (hi.y - lo.y) / dp;
                 if (fx - fx.round()).abs() > 1e-6 || (fz - fz.round()).abs() > 1e-6 {
@@ -1173,6 +1186,28 @@ mod tests {
     }
 
     const HEAD: &str = "name = \"t\"\ndp = 0.01\n[time]\nend = 0.1\noutput = 0.1\n";
+
+    /// A fluid box fills its length to the wall when the spacing is typed to a dozen digits: a
+    /// 12 m box at dp = 0.0166666666667 (1/60 rounded) is 720 columns, not 719 with a gap of one
+    /// spacing at the right wall (which, in the 12 m tank, sent a 5 mm wave along it).
+    #[test]
+    fn fluid_box_reaches_the_wall_at_a_rounded_spacing() {
+        assert_eq!(lattice_cells(12.0, 0.0166666666667), 720);
+        assert_eq!(lattice_cells(0.5, 0.0166666666667), 30);
+        assert_eq!(lattice_cells(16.04, 1.0 / 60.0), 962);
+        assert_eq!(lattice_cells(0.3, 0.1), 3);
+        let c = case(
+            "name = \"t\"\ndp = 0.0166666666667\n[time]\nend = 0.1\noutput = 0.1\n\
+             [[geometry.fluid]]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [12.0, 0.1]\n",
+        );
+        let s = build(&c).unwrap();
+        let xmax = s.particles.pos.iter().map(|p| p.x).fold(0.0, Real::max);
+        assert!(
+            (xmax - (12.0 - 0.5 * c.dp)).abs() < 1e-9,
+            "last column at {xmax}"
+        );
+        assert_eq!(s.particles.n_fluid(), 720 * 6);
+    }
 
     /// A polygon fills exactly the lattice points inside it: a right triangle with legs of 20 dp
     /// holds 20 * 21 / 2 = 210 points (the diagonal's points lie on the edge and are excluded).
