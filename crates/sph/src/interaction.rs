@@ -566,7 +566,16 @@ impl Context<'_> {
     /// both zero in lanes outside the support. Returns false (and calls nothing) where `g` lies
     /// outside the grid.
     #[inline(always)]
-    fn fluid_around<F>(&self, g: Vector, mut f: F) -> bool
+    fn fluid_around<F>(&self, g: Vector, f: F) -> bool
+    where
+        F: FnMut(usize, f32x8, f32x8, f32x8, f32x8),
+    {
+        self.around(g, true, f)
+    }
+
+    /// [`Self::fluid_around`] over the fluid (`fluid` true) or the boundary particles.
+    #[inline(always)]
+    fn around<F>(&self, g: Vector, fluid: bool, mut f: F) -> bool
     where
         F: FnMut(usize, f32x8, f32x8, f32x8, f32x8),
     {
@@ -584,7 +593,7 @@ impl Context<'_> {
         let zero = f32x8::ZERO;
         let wfac = f32x8::splat(kl.alpha_d);
         let two_inv_h = f32x8::splat((2.0 / self.h) as f32);
-        cells.for_each_span(ix, iz, true, |sp| {
+        cells.for_each_span(ix, iz, fluid, |sp| {
             let row_dz = za + kl.cell * f32x8::splat(sp.drow as f32);
             let cxs = cxa + f32x8::splat(sp.shift as f32);
             let mut j = sp.start;
@@ -625,6 +634,18 @@ impl Context<'_> {
             xz: sxz.reduce_add() as Real / w,
             zz: szz.reduce_add() as Real / w,
         }
+    }
+
+    /// The solid fraction at the point `g` (m): the Shepard sum sum_b V_b W over the boundary
+    /// particles (-), about 0.5 at a flat wall's face, 0 a kernel's reach from any wall; 0
+    /// where `g` lies outside the grid.
+    pub fn solid_shepard(&self, g: Vector) -> Real {
+        let pk = self.packed;
+        let mut sw = f32x8::ZERO;
+        self.around(g, false, |j, _, _, w, _| {
+            sw += load(&pk.vol, j) * w;
+        });
+        sw.reduce_add() as Real
     }
 
     /// The mDBC kernel sums at the point `g` (m) over the fluid particles (see

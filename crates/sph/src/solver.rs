@@ -762,11 +762,23 @@ impl Solver {
             .into_par_iter()
             .with_min_len(64)
             .map(|i| {
-                let sums = ctx.ghost_sums(p.pos[i] + p.ghost[i]);
+                let g = p.pos[i] + p.ghost[i];
+                let sums = ctx.ghost_sums(g);
+                // The solid fraction only matters where the node sees some fluid (the walls'
+                // buried rows see none and skip the sum).
+                let solid = if rule && sums.shepard() >= mdbc::MIN_SHEPARD_VELOCITY {
+                    ctx.solid_shepard(g)
+                } else {
+                    0.0
+                };
                 let rho0 = pc[p.phase[i] as usize].rho0;
-                let mut b = mdbc::boundary_state(&sums, p.ghost[i], rho0, p.vel[i], slip, deadband);
+                let mut b =
+                    mdbc::boundary_state(&sums, p.ghost[i], solid, rho0, p.vel[i], slip, deadband);
                 if !rule {
                     b.wet = 1.0;
+                } else {
+                    // A dry wall is in air: its pressure falls to the ambient with its wetness.
+                    b.rho = rho0 + (b.rho - rho0) * b.wet;
                 }
                 b
             })

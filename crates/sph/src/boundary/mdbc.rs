@@ -29,8 +29,8 @@
 //! full ghost would, lowers the density of fluid sliding along a wall and draws it into the wall:
 //! a dam break then leaks through its left wall within 0.15 s.)
 //!
-//! Dry walls: a boundary particle whose ghost node sees little fluid ([`wetness`] under 1, the
-//! wall above a free surface) takes part in a fluid neighbour's P_a pressure term only as far as
+//! Dry walls: a boundary particle whose ghost node sees little fluid for the room the walls
+//! leave it ([`wetness`] under 1, the wall above a free surface) takes part in a fluid neighbour's P_a pressure term only as far as
 //! the pair moves relative to each other ([`DRY_REACH_SPEED`]) or comes within [`DRY_REACH`]
 //! (the neighbour loop applies the share to both sides of the pair). Otherwise the dry particles
 //! above the water line push the top-row fluid particle away from the wall through P_a, and the
@@ -127,15 +127,23 @@ pub struct BoundaryState {
     pub v_continuity: Vector,
     /// Velocity in the viscous terms (m/s), per [`Slip`].
     pub v_viscous: Vector,
-    /// How wet the ghost node is (0 to 1): [`wetness`] of its Shepard sum. A dry wall particle
+    /// How wet the ghost node is (0 to 1): [`wetness`] of its Shepard sums. A dry wall particle
     /// (0) takes part in a fluid neighbour's P_a pressure term only within [`DRY_REACH`] or in
     /// proportion to the pair's relative speed ([`DRY_REACH_SPEED`]; module documentation).
     pub wet: Real,
 }
 
-/// Ghost nodes with Shepard sums from `WET_SHEPARD.0` to `WET_SHEPARD.1` ramp from dry to wet
-/// (-). The lower end is [`MIN_SHEPARD`], below which the particle also takes rho0.
-pub const WET_SHEPARD: (Real, Real) = (MIN_SHEPARD, 0.4);
+/// Ghost nodes whose fluid fraction (see [`wetness`]) runs from `WET_FRACTION.0` to
+/// `WET_FRACTION.1` ramp from dry to wet (-). A node on a flat free surface has 0.5 in the
+/// continuum; beside a wall on a square lattice the node level with the top fluid row has 0.77
+/// to 0.63 (coefh 1.0 to 2.0) and the one dp above it, the first row of wall above the water,
+/// 0.24 to 0.37, whatever the wall layer; a node in a wet corner has 1.0
+/// (`scripts/wet_fraction.py`).
+pub const WET_FRACTION: (Real, Real) = (0.4, 0.6);
+
+/// Below this share of the ghost node's support left free of boundary particles (1 - solid
+/// fraction) the node counts as inside the walls and dry (-).
+pub const MIN_OPEN: Real = 0.1;
 
 /// The distances (in dp) over which a dry wall particle's share in a fluid neighbour's P_a
 /// pressure term ramps from full (closer than `DRY_REACH.0`) to none (beyond `DRY_REACH.1`).
@@ -157,13 +165,19 @@ pub const DRY_REACH_SPEED: Real = APPROACH_DEADBAND;
 /// than 0.1% at a free-surface contact line.
 pub const DRY_COMPRESSION: (Real, Real) = (0.01, 0.02);
 
-/// The wet fraction (0 to 1) of a ghost node with Shepard sum `s`: a smooth step over
-/// [`WET_SHEPARD`], 0 for NaN (a node outside the grid).
-pub fn wetness(s: Real) -> Real {
-    if s.is_nan() {
+/// The wet fraction (0 to 1) of a ghost node with fluid Shepard sum `s` and solid fraction
+/// `solid` (the same sum over the boundary particles): a smooth step over [`WET_FRACTION`] of
+/// the fluid fraction s / (1 - solid), the share of the node's support not taken by walls
+/// that fluid fills. Dividing by the open share makes the test the same beside a wall, in a
+/// corner and in open fluid (the fluid sum alone is 0.42 in a wet floor corner at coefh 1.75,
+/// as low as above a free surface). 0 for NaN (a node outside the grid) and where less than
+/// [`MIN_OPEN`] of the support is open.
+pub fn wetness(s: Real, solid: Real) -> Real {
+    let open = 1.0 - solid;
+    if s.is_nan() || solid.is_nan() || open < MIN_OPEN {
         return 0.0;
     }
-    smooth_step(s, WET_SHEPARD)
+    smooth_step(s / open, WET_FRACTION)
 }
 
 /// The dry-wall share's compression term (0 to 1) of a fluid particle with density `rho` and
@@ -185,12 +199,14 @@ pub const MIN_SHEPARD_VELOCITY: Real = 1e-3;
 pub const APPROACH_DEADBAND: Real = 0.01;
 
 /// A boundary particle's state from its ghost node's sums: `ghost` is the offset from the
-/// particle to the node (m), `rho0` the wall's reference density (kg/m^3), `v_wall` the wall's
-/// own velocity at the particle (m/s), `deadband` the approach speed below which the normal
-/// velocity is not mirrored (m/s; [`APPROACH_DEADBAND`] c0).
+/// particle to the node (m), `solid` the node's solid fraction ([`wetness`]), `rho0` the
+/// wall's reference density (kg/m^3), `v_wall` the wall's own velocity at the particle (m/s),
+/// `deadband` the approach speed below which the normal velocity is not mirrored (m/s;
+/// [`APPROACH_DEADBAND`] c0).
 pub fn boundary_state(
     sums: &GhostSums,
     ghost: Vector,
+    solid: Real,
     rho0: Real,
     v_wall: Vector,
     slip: Slip,
@@ -201,7 +217,7 @@ pub fn boundary_state(
         .map(|f| (rho0 + f).max(rho0))
         .unwrap_or(rho0);
     let s = sums.shepard();
-    let wet = wetness(s);
+    let wet = wetness(s, solid);
     if s.is_nan() || s < MIN_SHEPARD_VELOCITY {
         return BoundaryState {
             rho,
@@ -250,22 +266,81 @@ mod tests {
         assert!((compression_share(850.0 / 0.985, 850.0) - 0.5).abs() < 1e-9);
     }
 
-    /// Wetness: 0 at and below the rho0 threshold (and for a node outside the grid), 1 from the
-    /// upper end of the ramp, smooth and rising in between.
+    /// Wetness: 0 for a node outside the grid or inside the walls, 1 from the upper end of the
+    /// ramp in fluid fraction, smooth and rising in between; the same fluid sum is wetter where
+    /// walls take more of the support.
     #[test]
     fn wetness_ramps_from_dry_to_wet() {
-        assert_eq!(wetness(Real::NAN), 0.0);
-        assert_eq!(wetness(0.0), 0.0);
-        assert_eq!(wetness(MIN_SHEPARD), 0.0);
-        assert_eq!(wetness(WET_SHEPARD.1), 1.0);
-        assert_eq!(wetness(1.0), 1.0);
-        let mid = 0.5 * (WET_SHEPARD.0 + WET_SHEPARD.1);
-        assert!((wetness(mid) - 0.5).abs() < 1e-12);
+        assert_eq!(wetness(Real::NAN, 0.0), 0.0);
+        assert_eq!(wetness(0.5, Real::NAN), 0.0);
+        assert_eq!(wetness(0.0, 0.0), 0.0);
+        assert_eq!(wetness(WET_FRACTION.0, 0.0), 0.0);
+        assert_eq!(wetness(WET_FRACTION.1, 0.0), 1.0);
+        assert_eq!(wetness(1.0, 0.0), 1.0);
+        assert_eq!(wetness(0.05, 1.0 - 0.5 * MIN_OPEN), 0.0);
+        let mid = 0.5 * (WET_FRACTION.0 + WET_FRACTION.1);
+        assert!((wetness(mid, 0.0) - 0.5).abs() < 1e-12);
+        // A wet corner: the fluid fills the 42% of the support that the walls leave.
+        assert_eq!(wetness(0.42, 0.58), 1.0);
+        assert!(wetness(0.42, 0.0) < 0.05);
         let mut last = 0.0;
         for k in 0..=100 {
-            let w = wetness(WET_SHEPARD.0 + (WET_SHEPARD.1 - WET_SHEPARD.0) * k as Real / 100.0);
+            let f = WET_FRACTION.0 + (WET_FRACTION.1 - WET_FRACTION.0) * k as Real / 100.0;
+            let w = wetness(0.5 * f, 0.5);
             assert!(w >= last);
             last = w;
+        }
+    }
+
+    /// The dry/wet test at a wall beside a free surface and in a wet corner, for every kernel
+    /// size the cases use: a tank's left wall (`layers` columns at x < 0, continuing below the
+    /// floor) and floor, water filling x > 0 up to z = 20 dp on a square lattice. Every wall
+    /// particle level with the top water row is wet, every one a row above it dry, whatever
+    /// its layer, and the floor corner's particles wet (the fluid's Shepard sum alone is 0.40 to
+    /// 0.59 there, 0.18 to 0.35 a row above the water: no threshold on it can do both).
+    #[test]
+    fn the_wall_above_the_water_is_dry_and_a_wet_corner_wet_at_every_kernel() {
+        let dp = 1.0;
+        for (coefh, layers) in [(1.0, 3), (1.2, 3), (1.5, 4), (1.75, 5), (2.0, 6)] {
+            let k = Wendland::new(coefh * 2f64.sqrt() * dp);
+            let lattice =
+                |i: i32, j: i32| Vector::new((i as Real + 0.5) * dp, (j as Real + 0.5) * dp);
+            let sums = |g: Vector| {
+                let (mut fluid, mut solid) = (0.0, 0.0);
+                for i in -layers..40 {
+                    for j in -layers..30 {
+                        let w = k.w((g - lattice(i, j)).length()) * dp * dp;
+                        if i < 0 || j < 0 {
+                            solid += w;
+                        } else if j < 20 {
+                            fluid += w;
+                        }
+                    }
+                }
+                (fluid, solid)
+            };
+            // A wall particle's ghost node is its mirror across the wall's face.
+            let wet_at = |b: Vector, ghost: Vector| {
+                let (f, s) = sums(b + ghost);
+                wetness(f, s)
+            };
+            for l in 0..layers {
+                let x = -(l as Real + 0.5) * dp;
+                let ghost = Vector::new(-2.0 * x, 0.0);
+                let top = wet_at(Vector::new(x, 19.5 * dp), ghost);
+                let above = wet_at(Vector::new(x, 20.5 * dp), ghost);
+                assert_eq!(top, 1.0, "coefh {coefh} layer {l}: top row {top}");
+                assert_eq!(above, 0.0, "coefh {coefh} layer {l}: row above {above}");
+            }
+            for (i, j) in [(-1, -1), (-1, 0), (0, -1), (-2, -2), (-1, 1)] {
+                let b = lattice(i, j);
+                let ghost = Vector::new(
+                    if i < 0 { -2.0 * b.x } else { 0.0 },
+                    if j < 0 { -2.0 * b.y } else { 0.0 },
+                );
+                let w = wet_at(b, ghost);
+                assert_eq!(w, 1.0, "coefh {coefh} corner particle ({i}, {j}): {w}");
+            }
         }
     }
 
@@ -318,7 +393,7 @@ mod tests {
             |_| Vector::new(0.2, -0.1),
         );
         let vw = Vector::new(0.05, 0.0);
-        let b = boundary_state(&s, ghost, 1000.0, vw, Slip::NoSlip, 0.0);
+        let b = boundary_state(&s, ghost, 0.3, 1000.0, vw, Slip::NoSlip, 0.0);
         assert_eq!(b.rho, 1000.0);
         assert!(
             (b.v_viscous - Vector::new(-0.1, 0.1)).length() < 1e-12,
@@ -329,7 +404,7 @@ mod tests {
             (b.v_continuity - Vector::new(0.05, 0.1)).length() < 1e-12,
             "{b:?}"
         );
-        let b = boundary_state(&s, ghost, 1000.0, vw, Slip::FreeSlip, 0.0);
+        let b = boundary_state(&s, ghost, 0.3, 1000.0, vw, Slip::FreeSlip, 0.0);
         assert!(
             (b.v_viscous - Vector::new(0.2, 0.1)).length() < 1e-12,
             "{b:?}"
@@ -342,7 +417,7 @@ mod tests {
         let s = GhostSums::default();
         let vw = Vector::new(0.3, 0.0);
         assert_eq!(
-            boundary_state(&s, Vector::Y, 1000.0, vw, Slip::NoSlip, 0.0),
+            boundary_state(&s, Vector::Y, 0.0, 1000.0, vw, Slip::NoSlip, 0.0),
             BoundaryState {
                 rho: 1000.0,
                 v_continuity: vw,
@@ -351,7 +426,15 @@ mod tests {
             }
         );
         let s = half_plane(Vector::new(0.0, 0.005), |_| -2.0, |_| Vector::ZERO);
-        let b = boundary_state(&s, Vector::new(0.0, 0.01), 1000.0, vw, Slip::NoSlip, 0.0);
+        let b = boundary_state(
+            &s,
+            Vector::new(0.0, 0.01),
+            0.3,
+            1000.0,
+            vw,
+            Slip::NoSlip,
+            0.0,
+        );
         assert_eq!(b.rho, 1000.0);
     }
 }
