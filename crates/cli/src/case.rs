@@ -165,6 +165,11 @@ pub struct Time {
     /// Interval between rows of gauges.csv and forces.csv (s); 0 = at every output.
     #[serde(default)]
     pub gauges: f64,
+    /// Settling time before the clock starts (s; 0 = none): the fluid runs this long with its
+    /// velocities damped (time constant a tenth of it), then starts at rest from where it
+    /// settled, at t = 0. For cases without bodies.
+    #[serde(default)]
+    pub settle: f64,
 }
 
 /// Physics and numerics.
@@ -1071,6 +1076,24 @@ pub fn validate(c: &Case) -> Result<()> {
         1e6,
         "s; 0 = at every output",
     )?;
+    within(
+        "time.settle",
+        c.time.settle,
+        0.0,
+        100.0,
+        "s; 0 = no settling",
+    )?;
+    if c.time.settle > 0.0 && (!c.bodies.is_empty() || c.boom.is_some()) {
+        bail!(
+            "key `time.settle`: settling ({} s) is only for cases without bodies (this case has {}); set it to 0",
+            c.time.settle,
+            match (c.boom.is_some(), c.bodies.len()) {
+                (true, _) => "a boom".to_string(),
+                (false, 1) => "a body".to_string(),
+                (false, n) => format!("{n} bodies"),
+            }
+        );
+    }
     if c.fluids.is_empty() {
         bail!("key `fluids`: at least one fluid is needed");
     }

@@ -328,7 +328,7 @@ fn real_main(cli: Cli) -> Result<()> {
             let dt = (cfg.time_step.cfl * cfg.h / cfg.c0)
                 .min(cfg.time_step.dt_max)
                 .min(dt_nu);
-            let steps = c.time.end / dt;
+            let steps = (c.time.end + c.time.settle) / dt;
             let threads = rayon::current_num_threads();
             // Rough: 0.4 to 1.0 M fluid particle-steps/s per core here, less for small cases
             // (docs/performance.md); 0.5 M is taken.
@@ -461,8 +461,14 @@ fn real_main(cli: Cli) -> Result<()> {
                 );
             }
             println!(
-                "time step about {dt:.3e} s (CFL {} x h/c0, at most the viscous 0.125 h^2/nu = {dt_nu:.3e} s at rest); about {steps:.0} steps to {} s",
-                c.time.cfl, c.time.end
+                "time step about {dt:.3e} s (CFL {} x h/c0, at most the viscous 0.125 h^2/nu = {dt_nu:.3e} s at rest); about {steps:.0} steps to {} s{}",
+                c.time.cfl,
+                c.time.end,
+                if c.time.settle > 0.0 {
+                    format!(", {} s of settling first (time.settle)", c.time.settle)
+                } else {
+                    String::new()
+                }
             );
             println!(
                 "outputs: {} (every {} s)",

@@ -331,9 +331,26 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
         (s, meta)
     } else {
         clear_previous(out)?;
-        let s = Solver::new(config, particles).map_err(|e| {
+        let mut s = Solver::new(config, particles).map_err(|e| {
             anyhow!("the initial state is already invalid, before the first step: {e}; a density out of range here usually means physics.c0 (or coefsound) is too small for the water depth")
         })?;
+        if case.time.settle > 0.0 {
+            if !opts.quiet {
+                eprintln!(
+                    "settling for {} s (velocities damped), then starting from rest at t = 0",
+                    case.time.settle
+                );
+            }
+            let n = s.settle(case.time.settle).map_err(|e| {
+                anyhow!(
+                    "settling (time.settle = {} s) failed: {e}",
+                    case.time.settle
+                )
+            })?;
+            if !opts.quiet {
+                eprintln!("settled in {n} steps");
+            }
+        }
         write_atomic(
             &out.join("gauges.csv"),
             format!("{}\n", gauge_header(case)).as_bytes(),
@@ -565,6 +582,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
         "c0_m_s": solver.config().c0,
         "depth_m": depth,
         "steps": solver.steps(),
+        "settle_s": case.time.settle,
         "time_physical_s": solver.time(),
         "wall_time_s": wall_s,
         "particle_steps_per_s": n_fluid * steps_this as f64 / loop_s,

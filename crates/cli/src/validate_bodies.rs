@@ -10,9 +10,14 @@ use std::path::Path;
 
 /// The `--set` overrides of the floating-box validations, on top of the `floating-box` case:
 /// released 0.05 m above its draft (the case as it is); held fixed at its draft; towed at
-/// 0.3 m/s (reached through a 1.5 s ramp, longer than the heave period, so that the start does
-/// not set the box bobbing) with free heave and locked rotation, in a tank without damping zones,
-/// the level gauges moved to where the box does not pass.
+/// 0.3 m/s with free heave and locked rotation. The tow runs in a tank 12 m long without damping
+/// zones (the box starts at x = 7 m and travels 1.35 m), so that the long waves the start sends
+/// off do not come back from the walls before the run ends at 5.5 s; it reaches its speed
+/// through a 3 s ramp, several heave periods, so that the start does not set the box bobbing;
+/// and it uses coefh 1.75 with 5 wall layers, at which the square lattice is stable under
+/// pressure (at the case's coefh 1.2 the water's lattice rearranges and the vertical force on
+/// the box jitters twice as much; docs/validation.md, sections 10 and 14). The level gauges
+/// stand where the box does not pass.
 pub const FLOATING_VARIANTS: &[(&str, &[&str])] = &[
     ("release", &[]),
     (
@@ -29,14 +34,18 @@ pub const FLOATING_VARIANTS: &[(&str, &[&str])] = &[
     (
         "towed",
         &[
-            "bodies.0.min=[2.85, 0.4]",
-            "bodies.0.max=[3.15, 0.6]",
-            "bodies.0.x={ tow = -0.3, ramp = 1.5 }",
+            "geometry.fluid.0.max=[12.0, 0.5]",
+            "geometry.wall.0.max=[12.0, 0.9]",
+            "geometry.wall.0.layers=5",
+            "physics.coefh=1.75",
+            "bodies.0.min=[6.85, 0.4]",
+            "bodies.0.max=[7.15, 0.6]",
+            "bodies.0.x={ tow = -0.3, ramp = 3.0 }",
             "bodies.0.rotation=locked",
             "damping=[]",
-            "gauges.0.x=0.5",
-            "gauges.1.x=3.6",
-            "time.end=3.5",
+            "gauges.0.x=3.0",
+            "gauges.1.x=10.0",
+            "time.end=5.5",
         ],
     ),
 ];

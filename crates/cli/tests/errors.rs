@@ -75,6 +75,12 @@ fn bad_cases_are_rejected_with_clear_messages() {
     check_case(
         &dir,
         GOOD,
+        &["time.settle=-1"],
+        &["time.settle", "0 to 100"],
+    );
+    check_case(
+        &dir,
+        GOOD,
         &["physics.viscosity=magic"],
         &["physics.viscosity", "laminar-sps"],
     );
@@ -249,6 +255,12 @@ fn unstable_run_stops_with_step_and_time_and_keeps_output() {
 fn bad_boom_settings_are_rejected_with_clear_messages() {
     let dir = common::run_dir("errors_boom");
     std::fs::create_dir_all(&dir).unwrap();
+    let (code, out) = boomsph(&["check", "floating-box", "--set", "time.settle=0.2"], &dir);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        out.contains("time.settle") && out.contains("without bodies"),
+        "{out}"
+    );
     let (code, out) = boomsph(&["check", "boom-short", "--set", "boom.type=F"], &dir);
     assert_eq!(code, 1, "{out}");
     assert!(

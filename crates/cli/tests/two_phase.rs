@@ -36,9 +36,12 @@ fn oil_over_water_stays_at_rest() {
         n += 1;
     }
     assert!(n >= 20);
-    // The speed bound, 0.005 sqrt(g H) = 0.0157 m/s (0.003 m/s measured with mDBC's
-    // dry-wall rule, which the oil-layer case switches on, physics.dry_walls = "near"; without
-    // it the free-surface corners reach 0.05 m/s: docs/physics.md).
+    // The speed bound, 0.005 sqrt(g H) = 0.0157 m/s (0.0101 m/s measured at this dp with
+    // the case's coefh 1.75 and settling, at the interface beside the side walls; 0.0038 m/s at
+    // dp = 0.02. Without mDBC's dry-wall rule, physics.dry_walls = "near", the free-surface
+    // corners reach 0.05 m/s: docs/physics.md). The fluid probe 0.6 dp above the floor reads
+    // 1.92% low here (Shepard interpolation cut by the floor, a bias that grows with h; 0.54% at
+    // dp = 0.02): docs/validation.md, section 10.
     let vmax = summary["metrics"]["max_fluid_speed_over_outputs_m_s"]
         .as_f64()
         .unwrap();

@@ -48,6 +48,10 @@ macro_rules! solver_context {
 /// to go at this resolution: its density passes 1.3 rho0 and the run stops.
 pub const CONTACT_CLEARANCE: Real = 1.5;
 
+/// [`Solver::settle`]'s duration in velocity-damping time constants: motions decay by exp(-5)
+/// in amplitude over it (a tenth of the duration each).
+pub const SETTLE_TIME_CONSTANTS: Real = 10.0;
+
 /// Everything the solver needs to know about the physics and numerics of a run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolverConfig {
@@ -161,6 +165,12 @@ pub enum SolverError {
         dt: Real,
         /// The floor (s).
         dt_min: Real,
+    },
+    /// Settling was asked of a solver with bodies.
+    #[error("settling is only for cases without bodies (this one has {bodies})")]
+    Settle {
+        /// The number of bodies.
+        bodies: usize,
     },
 }
 
@@ -404,6 +414,39 @@ impl Solver {
                 d.min.x, d.max.x, d.min.y, d.max.y
             ),
         }
+    }
+
+    /// Lets the fluid settle for `duration` (s) before the run's clock starts: steps as usual
+    /// with the fluid's velocities multiplied after each step by exp(-dt / tau), tau =
+    /// `duration` / [`SETTLE_TIME_CONSTANTS`], then sets them to zero and the clock back to where
+    /// it was. The pressures and positions keep what the settling gave them: a state of rest of
+    /// the discrete equations rather than of the continuous ones the case was built from (the
+    /// hydrostatic kink at a two-liquid interface, which the kernel smooths over 2h, otherwise
+    /// sets the interface moving at the start). Fails for a solver with bodies (they would move
+    /// or follow their prescribed motion during it). Returns the number of steps taken.
+    pub fn settle(&mut self, duration: Real) -> Result<u64, SolverError> {
+        if !self.bodies.is_empty() {
+            return Err(SolverError::Settle {
+                bodies: self.bodies.len(),
+            });
+        }
+        let tau = duration / SETTLE_TIME_CONSTANTS;
+        let t_start = self.time;
+        let mut n = 0;
+        while self.time - t_start < duration - 1e-12 {
+            let dt = self.step()?;
+            let f = (-dt / tau).exp();
+            let nb = self.particles.n_bound;
+            self.particles.vel[nb..]
+                .par_iter_mut()
+                .with_min_len(4096)
+                .for_each(|v| *v *= f);
+            n += 1;
+        }
+        let nb = self.particles.n_bound;
+        self.particles.vel[nb..].fill(Vector::ZERO);
+        self.time = t_start;
+        Ok(n)
     }
 
     /// Advances one Symplectic Position Verlet step; returns the dt used (s).
