@@ -68,6 +68,52 @@ fn oil_over_water_stays_at_rest() {
     }
 }
 
+/// The "usable up to a density ratio of 3": the oil layer with the oil made 333.3 kg/m3
+/// (water three times as dense), at CI resolution, 3 s. It must run to the end, keep the
+/// interface within 1 dp (no mixing), conserve each phase's mass exactly and keep the wall
+/// probes (corrected interpolation) within 2% of rho g H of the layered hydrostatics. The
+/// speeds are not bounded here: the 3-row light layer sloshes at its corners at up to 0.10 m/s
+/// at this dp (0.024 m/s = 0.78% of sqrt(g H) at dp = 0.02, whose probes are within 0.64%;
+/// docs/validation.md, section 10).
+#[test]
+fn density_ratio_three_stays_layered() {
+    let c = common::builtin(
+        "oil-layer",
+        &["dp=0.03333333333333333", "fluids.light-oil.rho0=333.3"],
+    );
+    let dir = common::run_dir("oil_layer_ratio3");
+    let summary = common::run_case(&c, &dir, 2, false);
+    assert_eq!(summary["status"], "finished");
+    let sw = boomsph::validate::still_water(&dir).unwrap();
+    assert!(
+        (sw.rho_g_h - 9.81 * (33.33 + 900.0)).abs() < 1e-6,
+        "{}",
+        sw.rho_g_h
+    );
+    for p in &sw.wall_points {
+        let err = (p.mean - p.hydrostatic).abs();
+        assert!(
+            err < 0.02 * sw.rho_g_h,
+            "wall probe at z = {}: {:.2}% of rho g H",
+            p.z,
+            100.0 * err / sw.rho_g_h
+        );
+    }
+    let itf = boomsph::validate::interface(&dir).unwrap();
+    assert!(
+        itf.worst_dp <= 1.0,
+        "interface moved {:.2} dp",
+        itf.worst_dp
+    );
+    for name in ["water", "light-oil"] {
+        let ph = &summary["phases"][name];
+        assert!(
+            ph["mass_change_rel"].as_f64().unwrap().abs() < 1e-12,
+            "{name}"
+        );
+    }
+}
+
 /// Validation 3, power-law fluids at full resolution (40 particles across the gap), against the
 /// analytic steady profiles (validate::hb_channel_exact). Tolerance (the issue's): RMS error
 /// under 3% of the peak speed. The shear-thinning fluid's cap nu_max = 10 times its wall viscosity
