@@ -30,9 +30,10 @@
 //! a dam break then leaks through its left wall within 0.15 s.)
 //!
 //! Dry walls: a boundary particle whose ghost node sees little fluid for the room the walls
-//! leave it ([`wetness`] under 1, the wall above a free surface) takes part in a fluid neighbour's P_a pressure term only as far as
-//! the pair moves relative to each other ([`DRY_REACH_SPEED`]) or comes within [`DRY_REACH`]
-//! (the neighbour loop applies the share to both sides of the pair). Otherwise the dry particles
+//! leave it ([`wetness`] under 1, the wall above a free surface) has the ambient pressure as far
+//! as it is dry, and takes part in a fluid neighbour's P_a pressure term only as far as the pair
+//! moves relative to each other ([`DRY_REACH_SPEED`]) or comes within [`DRY_REACH`] (the
+//! neighbour loop applies the share to both sides of the pair). Otherwise the dry particles
 //! above the water line push the top-row fluid particle away from the wall through P_a, and the
 //! contact line never comes to rest (docs/physics.md, mDBC, "Dry walls and the free-surface
 //! contact line"). A fluid particle compressed past [`DRY_COMPRESSION`] feels dry walls in full.
