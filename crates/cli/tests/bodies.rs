@@ -72,8 +72,8 @@ fn fixed_box_carries_the_weight_of_the_displaced_water() {
 
 /// The prescribed x speed is exact after the ramp, the tow line pulls against the drag, and the
 /// free heave stays bounded: the `validate` set-up (12 m tank, coefh 1.75) with a 1 s ramp and
-/// 2 s. The 2% is checked at full resolution by `validate floating-box` (met at dp =
-/// 1/60, not at this dp: docs/validation.md, section 14).
+/// 2 s. The 2% is checked at full resolution by `validate floating-box` (not met: the
+/// box squats 2-4 mm at the finest resolutions, docs/validation.md, section 14).
 #[test]
 fn towed_box_keeps_its_speed() {
     let c = variant(
