@@ -638,12 +638,17 @@ fn real_main(cli: Cli) -> Result<()> {
                             (
                                 k.speed_error <= 1e-12 && rel <= 0.02,
                                 format!(
-                                    "towed box at {} m/s: speed after the ramp off by at most {:.1e} m/s; heave within {:.2}% of the draft {:.4} m (tolerance 2%), mean sinkage {:.2} mm over the last second; tow force {:.3} N/m; figure {}",
+                                    "towed box at {} m/s: speed after the ramp off by at most {:.1e} m/s; heave within {:.2}% of the draft {:.4} m (tolerance 2%), mean heave {:+.2} mm over the last second{}; tow force {:.3} N/m; figure {}",
                                     k.speed,
                                     k.speed_error,
                                     100.0 * rel,
                                     k.draft_expected,
                                     1e3 * k.sinkage,
+                                    k.squat_estimate.map_or(String::new(), |sq| format!(
+                                        " (a one-dimensional Bernoulli estimate of the squat: {:.2} mm = {:.1}% of the draft; docs/validation.md, section 14)",
+                                        1e3 * sq,
+                                        100.0 * sq / k.draft_expected
+                                    )),
                                     k.tow_force,
                                     dir.join("towed.png").display()
                                 ),

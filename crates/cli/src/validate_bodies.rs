@@ -260,6 +260,10 @@ pub struct Towed {
     pub sinkage: f64,
     /// Mean tow force (the x constraint load) over the last second (N/m).
     pub tow_force: f64,
+    /// The squat a one-dimensional Bernoulli estimate expects (m, positive down):
+    /// U^2 / (2 g) ((d / (d - D))^2 - 1) for draft D in still-water depth d (about U^2 D / (g d)
+    /// for a small draft); None where the case's water under the body is not a box.
+    pub squat_estimate: Option<f64>,
 }
 
 /// The towed body: speed after the ramp, heave, and the tow force from bodies.csv.
@@ -287,6 +291,20 @@ pub fn towed(run: &Path) -> Result<Towed> {
     }
     let t_end = *t.last().ok_or_else(|| anyhow!("bodies.csv is empty"))?;
     let tow_force = mean_over(&t, &fx, t_end - 1.0, t_end);
+    let g = case.physics.gravity[0].hypot(case.physics.gravity[1]);
+    let squat_estimate = body.min.and_then(|min| {
+        let x = min[0];
+        let floor = case.geometry.fluid.iter().find_map(|f| match f {
+            crate::case::FluidShape::Box { min, max, .. } if min[0] <= x && x <= max[0] => {
+                Some(min[1])
+            }
+            _ => None,
+        })?;
+        let level = crate::boom::lattice_water_level(&case, x)?;
+        let d = level - floor;
+        (d > draft_expected && g > 0.0)
+            .then(|| speed * speed / (2.0 * g) * ((d / (d - draft_expected)).powi(2) - 1.0))
+    });
     let sinkage = mean_over(&t, &z, t_end - 1.0, t_end) - z[0];
     let series = vec![
         Series {
@@ -321,6 +339,7 @@ pub fn towed(run: &Path) -> Result<Towed> {
         heave,
         sinkage,
         tow_force,
+        squat_estimate,
     })
 }
 

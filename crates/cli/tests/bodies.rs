@@ -87,6 +87,14 @@ fn towed_box_keeps_its_speed() {
     assert!(k.speed_error <= 1e-12, "speed off by {}", k.speed_error);
     assert!(k.tow_force < -1.0, "tow force {} N/m", k.tow_force);
     assert!(k.heave < 0.1 * k.draft_expected, "heave {} m", k.heave);
+    // The squat that validate prints beside the heave: U^2/(2g) ((d/(d-D))^2 - 1) for U = 0.3
+    // m/s, d = 0.5 m, D = 0.1 m.
+    let expect = 0.09 / (2.0 * 9.81) * ((0.5f64 / 0.4).powi(2) - 1.0);
+    let sq = k.squat_estimate.unwrap();
+    assert!(
+        (sq - expect).abs() < 1e-9,
+        "squat estimate {sq} m, {expect} m"
+    );
 }
 
 /// The body's particles keep their places in the body's frame to rounding over a run, whatever
