@@ -809,21 +809,15 @@ impl Solver {
                 let sums = ctx.ghost_sums(g);
                 // The solid fraction only matters where the node sees some fluid (the walls'
                 // buried rows see none and skip the sum).
-                let solid = if rule && sums.shepard() >= mdbc::MIN_SHEPARD_VELOCITY {
-                    ctx.solid_shepard(g)
-                } else {
-                    0.0
-                };
+                let solid = rule.then(|| {
+                    if sums.shepard() >= mdbc::MIN_SHEPARD_VELOCITY {
+                        ctx.solid_shepard(g)
+                    } else {
+                        0.0
+                    }
+                });
                 let rho0 = pc[p.phase[i] as usize].rho0;
-                let mut b =
-                    mdbc::boundary_state(&sums, p.ghost[i], solid, rho0, p.vel[i], slip, deadband);
-                if !rule {
-                    b.wet = 1.0;
-                } else {
-                    // A dry wall is in air: its pressure falls to the ambient with its wetness.
-                    b.rho = rho0 + (b.rho - rho0) * b.wet;
-                }
-                b
+                mdbc::boundary_state(&sums, p.ghost[i], solid, rho0, p.vel[i], slip, deadband)
             })
             .collect_into_vec(&mut self.wall_state);
         let phases = &self.config.phases;

@@ -200,25 +200,27 @@ pub const MIN_SHEPARD_VELOCITY: Real = 1e-3;
 pub const APPROACH_DEADBAND: Real = 0.01;
 
 /// A boundary particle's state from its ghost node's sums: `ghost` is the offset from the
-/// particle to the node (m), `solid` the node's solid fraction ([`wetness`]), `rho0` the
-/// wall's reference density (kg/m^3), `v_wall` the wall's own velocity at the particle (m/s),
-/// `deadband` the approach speed below which the normal velocity is not mirrored (m/s;
-/// [`APPROACH_DEADBAND`] c0).
+/// particle to the node (m), `solid` the node's solid fraction under the dry-wall rule (None:
+/// the rule is off and the particle counts as wet), `rho0` the wall's reference density
+/// (kg/m^3), `v_wall` the wall's own velocity at the particle (m/s), `deadband` the approach
+/// speed below which the normal velocity is not mirrored (m/s; [`APPROACH_DEADBAND`] c0).
+/// Under the rule a dry particle is in air: its density falls from the extrapolated one to
+/// rho0 with its [`wetness`], rho0 + wet (rho - rho0).
 pub fn boundary_state(
     sums: &GhostSums,
     ghost: Vector,
-    solid: Real,
+    solid: Option<Real>,
     rho0: Real,
     v_wall: Vector,
     slip: Slip,
     deadband: Real,
 ) -> BoundaryState {
+    let s = sums.shepard();
+    let wet = solid.map_or(1.0, |solid| wetness(s, solid));
     let rho = sums
         .extrapolate(-ghost)
-        .map(|f| (rho0 + f).max(rho0))
+        .map(|f| rho0 + f.max(0.0) * wet)
         .unwrap_or(rho0);
-    let s = sums.shepard();
-    let wet = wetness(s, solid);
     if s.is_nan() || s < MIN_SHEPARD_VELOCITY {
         return BoundaryState {
             rho,
@@ -394,7 +396,7 @@ mod tests {
             |_| Vector::new(0.2, -0.1),
         );
         let vw = Vector::new(0.05, 0.0);
-        let b = boundary_state(&s, ghost, 0.3, 1000.0, vw, Slip::NoSlip, 0.0);
+        let b = boundary_state(&s, ghost, None, 1000.0, vw, Slip::NoSlip, 0.0);
         assert_eq!(b.rho, 1000.0);
         assert!(
             (b.v_viscous - Vector::new(-0.1, 0.1)).length() < 1e-12,
@@ -405,11 +407,39 @@ mod tests {
             (b.v_continuity - Vector::new(0.05, 0.1)).length() < 1e-12,
             "{b:?}"
         );
-        let b = boundary_state(&s, ghost, 0.3, 1000.0, vw, Slip::FreeSlip, 0.0);
+        let b = boundary_state(&s, ghost, None, 1000.0, vw, Slip::FreeSlip, 0.0);
         assert!(
             (b.v_viscous - Vector::new(0.2, 0.1)).length() < 1e-12,
             "{b:?}"
         );
+    }
+
+    /// Under the dry-wall rule a wall particle whose ghost node lies above the free surface
+    /// takes rho0 (the air's pressure), however much the extrapolation from the water below
+    /// gives (until 2026-12-16 it kept that pressure: ~125 Pa in the oil layer at coefh 1.75);
+    /// one whose node is inside the water keeps the extrapolated density; without the rule the
+    /// first does too. (Fluid in 0 < z < 0.2 m with a uniform deviation of 5 kg/m^3.)
+    #[test]
+    fn a_dry_wall_has_the_ambient_density() {
+        let dp = 0.01;
+        let ghost = Vector::new(2.0 * dp, 0.0);
+        let sums = |z: Real| half_plane(Vector::new(0.0, z), |_| 5.0, |_| Vector::ZERO);
+        // 0.35 dp above the top of the water the node's Shepard sum is 0.34 (coefh 1.2): enough
+        // for the extrapolation (over MIN_SHEPARD), a fluid fraction under WET_FRACTION.0.
+        let above = sums(20.35 * dp);
+        assert!((MIN_SHEPARD..WET_FRACTION.0).contains(&above.shepard()));
+        let state = |s: &GhostSums, solid| {
+            boundary_state(s, ghost, solid, 1000.0, Vector::ZERO, Slip::NoSlip, 0.0)
+        };
+        let dry = state(&above, Some(0.0));
+        assert_eq!(dry.wet, 0.0, "{dry:?}");
+        assert_eq!(dry.rho, 1000.0);
+        let off = state(&above, None);
+        assert_eq!(off.wet, 1.0);
+        assert!((off.rho - 1005.0).abs() < 1e-9, "{off:?}");
+        let inside = state(&sums(10.0 * dp), Some(0.0));
+        assert_eq!(inside.wet, 1.0);
+        assert!((inside.rho - 1005.0).abs() < 1e-9, "{inside:?}");
     }
 
     /// A node outside the fluid gives rho0 and the wall velocity; suction is clipped to rho0.
@@ -418,7 +448,7 @@ mod tests {
         let s = GhostSums::default();
         let vw = Vector::new(0.3, 0.0);
         assert_eq!(
-            boundary_state(&s, Vector::Y, 0.0, 1000.0, vw, Slip::NoSlip, 0.0),
+            boundary_state(&s, Vector::Y, Some(0.0), 1000.0, vw, Slip::NoSlip, 0.0),
             BoundaryState {
                 rho: 1000.0,
                 v_continuity: vw,
@@ -430,7 +460,7 @@ mod tests {
         let b = boundary_state(
             &s,
             Vector::new(0.0, 0.01),
-            0.3,
+            None,
             1000.0,
             vw,
             Slip::NoSlip,
