@@ -244,6 +244,39 @@ fn bounds(points: &[[f64; 2]]) -> (Vector, Vector) {
     (lo, hi)
 }
 
+/// A body's outline as a region of the plane, for "is this point in the body" at set-up.
+struct BodyRegion {
+    /// The outline's vertices as arrays, for [`inside_polygon`].
+    poly: Vec<[f64; 2]>,
+    /// The outline as a closed surface, for distances to it.
+    face: Surface,
+}
+
+impl BodyRegion {
+    fn new(outline: &[Vector]) -> Self {
+        BodyRegion {
+            poly: outline_arr(outline),
+            face: Surface::polyline(outline, true),
+        }
+    }
+
+    /// Whether `p` lies inside the outline (even-odd rule; a point on it may fall either way).
+    fn contains(&self, p: Vector) -> bool {
+        inside_polygon(p, &self.poly)
+    }
+
+    /// How deep `p` lies in the body (m): the distance to its outline, positive inside (even-odd
+    /// rule), negative outside, 0 on the outline.
+    fn depth(&self, p: Vector) -> Real {
+        let d = self.face.nearest(p).map_or(Real::INFINITY, |(_, d)| d);
+        if self.contains(p) {
+            d
+        } else {
+            -d
+        }
+    }
+}
+
 /// Whether `p` lies inside the polygon `poly` (even-odd rule).
 pub(crate) fn inside_polygon(p: Vector, poly: &[[f64; 2]]) -> bool {
     let mut inside = false;
@@ -659,19 +692,10 @@ pub fn build(c: &Case) -> Result<Setup> {
     // Bodies: their particles, and the fluid they displace (inside the outline or closer than
     // dp/2 to it) left out.
     let outlines: Vec<Vec<Vector>> = all_bodies.iter().map(body_outline).collect();
-    let body_faces: Vec<Surface> = outlines
-        .iter()
-        .map(|o| Surface::polyline(o, true))
-        .collect();
-    let polys: Vec<Vec<[f64; 2]>> = outlines.iter().map(|o| outline_arr(o)).collect();
+    let regions: Vec<BodyRegion> = outlines.iter().map(|o| BodyRegion::new(o)).collect();
     let before = fluid_unique.len();
-    fluid_unique.retain(|(p, _)| {
-        polys.iter().zip(&body_faces).all(|(o, f)| {
-            !inside_polygon(*p, o)
-                && f.nearest(*p)
-                    .is_none_or(|(_, d)| d >= 0.5 * dp * (1.0 - 1e-6))
-        })
-    });
+    let fluid_margin = 0.5 * dp * (1.0 - 1e-6);
+    fluid_unique.retain(|(p, _)| regions.iter().all(|r| r.depth(*p) <= -fluid_margin));
     let displaced = before - fluid_unique.len();
     if displaced > 0 {
         warnings.push(format!(
@@ -954,21 +978,17 @@ pub fn build(c: &Case) -> Result<Setup> {
         // the fluid beside the paddle and keeps that mirror; taking the paddle's face instead
         // put its ghost in the paddle, dry, a hole in the floor's pressure that the corner's
         // fluid particle sank through (the boom case at dp = 0.06 m, every run at t = 4 s).
-        let lands_in_body = |q: Vector| {
-            polys.iter().zip(&body_faces).any(|(o, f)| {
-                inside_polygon(q, o) && f.nearest(q).is_none_or(|(_, d)| d > 1e-6 * dp)
-            })
-        };
+        let lands_in_body = |q: Vector| regions.iter().any(|r| r.depth(q) > 1e-6 * dp);
         let mut all = wall_pos.clone();
         body_pts.iter().for_each(|b| all.extend_from_slice(b));
         let mut faces = surfaces.clone();
-        faces.extend(body_faces.iter().cloned());
+        faces.extend(regions.iter().map(|r| r.face.clone()));
         let seen = ghost_offsets(&all, &faces, dp, region);
         wall_pos
             .iter()
             .enumerate()
             .map(|(i, p)| {
-                let inside = polys.iter().any(|o| inside_polygon(*p, o));
+                let inside = regions.iter().any(|r| r.contains(*p));
                 if inside || !lands_in_body(*p + own[i]) {
                     own[i]
                 } else {
@@ -992,7 +1012,7 @@ pub fn build(c: &Case) -> Result<Setup> {
         let pts = &body_pts[bi];
         let mut all = wall_pos.clone();
         all.extend_from_slice(pts);
-        let ghosts = ghost_offsets(&all, std::slice::from_ref(&body_faces[bi]), dp, region)
+        let ghosts = ghost_offsets(&all, std::slice::from_ref(&regions[bi].face), dp, region)
             [wall_pos.len()..]
             .to_vec();
         let (area, centroid, j) = polygon_properties(&outlines[bi]);
