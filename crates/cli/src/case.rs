@@ -64,6 +64,11 @@ pub const BUILTIN: &[(&str, &str, &str)] = &[
         include_str!("../../../cases/floating-box.toml"),
     ),
     (
+        "towed-box",
+        "A 0.3 x 0.2 m box of density 500 towed at 0.3 m/s in 1 m of water, periodic in x",
+        include_str!("../../../cases/towed-box.toml"),
+    ),
+    (
         "bench",
         "The benchmark dam break: column 1 x 2 m, tank 4 x 3 m, dp = 0.004 (125,000 fluid particles)",
         include_str!("../../../cases/bench.toml"),

@@ -117,11 +117,11 @@ enum Cmd {
         run: PathBuf,
     },
     /// Run a validation case and compare it with its reference (dam-break, still-water, poiseuille,
-    /// corner, channel, oil-layer, lock-exchange, floating-box, waves);
+    /// corner, channel, oil-layer, lock-exchange, floating-box, towed-box, waves);
     /// exits with code 2 when the comparison is outside its tolerance.
     Validate {
         /// Which validation: dam-break, still-water, poiseuille, corner, channel, oil-layer,
-        /// lock-exchange, floating-box or waves.
+        /// lock-exchange, floating-box, towed-box or waves.
         which: String,
         /// Run folder (default runs/validate-<which>).
         #[arg(long)]
@@ -534,9 +534,9 @@ fn real_main(cli: Cli) -> Result<()> {
             }
             let base = match which.as_str() {
                 "dam-break" | "still-water" | "poiseuille" | "corner" | "channel" | "oil-layer"
-                | "lock-exchange" | "floating-box" | "waves" => which.clone(),
+                | "lock-exchange" | "floating-box" | "towed-box" | "waves" => which.clone(),
                 w => anyhow::bail!(
-                    "validate {w}: allowed dam-break, still-water, poiseuille, corner, channel, oil-layer, lock-exchange, floating-box, waves"
+                    "validate {w}: allowed dam-break, still-water, poiseuille, corner, channel, oil-layer, lock-exchange, floating-box, towed-box, waves"
                 ),
             };
             if which == "waves" {
@@ -660,6 +660,57 @@ fn real_main(cli: Cli) -> Result<()> {
                 }
                 println!("floating box: {}", if pass { "pass" } else { "FAIL" });
                 if !pass {
+                    std::process::exit(2);
+                }
+                return Ok(());
+            }
+            if which == "towed-box" {
+                let out = out.unwrap_or_else(|| PathBuf::from("runs/validate-towed-box"));
+                let dirs: Vec<PathBuf> = boomsph::validate_bodies::TOWED_OPEN_VARIANTS
+                    .iter()
+                    .map(|(name, _)| out.join(name))
+                    .collect();
+                for ((name, vsets), dir) in boomsph::validate_bodies::TOWED_OPEN_VARIANTS
+                    .iter()
+                    .zip(&dirs)
+                {
+                    let vsets: Vec<String> = vsets.iter().map(|s| s.to_string()).collect();
+                    if !existing {
+                        // The twin's own settings last, so that a --set of the tow (its speed
+                        // or ramp) applies to both and the twin still holds x.
+                        run_variant(&base, &sets, &vsets, dir, quiet, threads)?;
+                    } else if !dir.join("bodies.csv").exists() {
+                        anyhow::bail!("{name}: no run in {} (--existing)", dir.display());
+                    }
+                }
+                let r = boomsph::validate_bodies::towed_from_rest(&dirs[0], &dirs[1])?;
+                let k = &r.towed;
+                let rel = k.heave / k.draft_expected;
+                let ok = k.speed_error <= 1e-12 && rel <= 0.02;
+                println!(
+                    "towed box at {} m/s: speed after the ramp off by at most {:.1e} m/s; heave from the Archimedes draft {:.4} m: at most {:.2}% (tolerance 2%){}",
+                    k.speed,
+                    k.speed_error,
+                    k.draft_expected,
+                    100.0 * rel,
+                    if ok { "" } else { "  FAIL" }
+                );
+                println!(
+                    "  the still twin floats {:+.2} mm from the draft; from there the towed box moves at most {:.2} mm ({:.2}% of the draft), {:+.2} mm on average{}; tow force {:.3} N/m over the last second; figures {} and {}",
+                    1e3 * r.rest_offset,
+                    1e3 * r.heave_from_rest,
+                    100.0 * r.heave_from_rest / k.draft_expected,
+                    1e3 * r.mean_from_rest,
+                    k.squat_estimate.map_or(String::new(), |sq| format!(
+                        " (a one-dimensional Bernoulli estimate of the squat: {:.2} mm)",
+                        1e3 * sq
+                    )),
+                    k.tow_force,
+                    dirs[0].join("towed.png").display(),
+                    dirs[0].join("towed_vs_still.png").display()
+                );
+                println!("towed box: {}", if ok { "pass" } else { "FAIL" });
+                if !ok {
                     std::process::exit(2);
                 }
                 return Ok(());

@@ -336,6 +336,103 @@ pub fn towed(run: &Path) -> Result<Towed> {
     })
 }
 
+/// The `--set` overrides of `validate towed-box`'s two runs on the `towed-box` case: the box
+/// towed as the case has it, and its twin held in x (heave free) in the same channel, which
+/// gives where the box floats at rest in the same model and resolution.
+pub const TOWED_OPEN_VARIANTS: &[(&str, &[&str])] =
+    &[("towed", &[]), ("still", &["bodies.0.x=locked"])];
+
+/// A towed body measured against its still twin.
+#[derive(Clone, Debug)]
+pub struct TowedFromRest {
+    /// The towed run on its own (heave measured from the Archimedes draft).
+    pub towed: Towed,
+    /// Where the still twin floats after the ramp time, mean z - z0 (m, positive up): the
+    /// model's own offset from the Archimedes draft at this resolution.
+    pub rest_offset: f64,
+    /// Largest |z_towed - z_rest| after the ramp (m), z_rest = z0 + `rest_offset`: the heave
+    /// that towing adds.
+    pub heave_from_rest: f64,
+    /// Mean z_towed - z_rest after the ramp (m): the tow's mean effect (negative: a squat).
+    pub mean_from_rest: f64,
+}
+
+/// The towed run `towed` against its still twin `still` (same case, x held).
+pub fn towed_from_rest(towed_run: &Path, still_run: &Path) -> Result<TowedFromRest> {
+    let k = towed(towed_run)?;
+    let case = crate::case::load_run_case(towed_run)?;
+    let body = &case.bodies[0];
+    let DofSpec::Tow { ramp, .. } = body.x else {
+        bail!("the towed check needs bodies.0.x = {{ tow = SPEED, ramp = S }}");
+    };
+    let z_column = format!("{}.z_m", body.name);
+    let read = |run: &Path| -> Result<(Vec<f64>, Vec<f64>)> {
+        let b = Table::read(&run.join("bodies.csv"))?;
+        Ok((b.column("time_s")?, b.column(&z_column)?))
+    };
+    let (t, z) = read(towed_run)?;
+    let (ts, zs) = read(still_run)?;
+    let t_end = *t.last().ok_or_else(|| anyhow!("bodies.csv is empty"))?;
+    let ts_end = *ts
+        .last()
+        .ok_or_else(|| anyhow!("the still twin's bodies.csv is empty"))?;
+    if ts_end <= ramp {
+        bail!(
+            "the still twin in {} ends at t = {ts_end} s, before the ramp ends at {ramp} s",
+            still_run.display()
+        );
+    }
+    let rest_offset = mean_over(&ts, &zs, ramp, ts_end) - zs[0];
+    let z_rest = z[0] + rest_offset;
+    let after: Vec<f64> = t
+        .iter()
+        .zip(&z)
+        .filter(|(t, _)| **t > ramp)
+        .map(|(_, z)| z - z_rest)
+        .collect();
+    if after.is_empty() {
+        bail!("the towed run ends at t = {t_end} s, before the ramp ends at {ramp} s");
+    }
+    let heave_from_rest = after.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    let mean_from_rest = after.iter().sum::<f64>() / after.len() as f64;
+    let series = vec![
+        Series {
+            label: "towed: z - z0 (mm)".into(),
+            points: t
+                .iter()
+                .zip(&z)
+                .map(|(a, b)| (*a, 1e3 * (b - z[0])))
+                .collect(),
+            line: true,
+            colour: 1,
+        },
+        Series {
+            label: "still twin: z - z0 (mm)".into(),
+            points: ts
+                .iter()
+                .zip(&zs)
+                .map(|(a, b)| (*a, 1e3 * (b - zs[0])))
+                .collect(),
+            line: true,
+            colour: 0,
+        },
+    ];
+    line_plot(
+        &towed_run.join("towed_vs_still.png"),
+        &format!("Towed box at {} m/s and its still twin: heave", k.speed),
+        "t (s)",
+        "mm",
+        &series,
+        true,
+    )?;
+    Ok(TowedFromRest {
+        towed: k,
+        rest_offset,
+        heave_from_rest,
+        mean_from_rest,
+    })
+}
+
 /// The regular-wave check of a run with a piston wave maker.
 #[derive(Clone, Debug)]
 pub struct WaveCheck {

@@ -183,3 +183,60 @@ rotation = "locked"
         "the box lifted off to z = {highest}"
     );
 }
+
+/// The open channel of `validate towed-box` (the `towed-box` case: 1 m of water, periodic in x)
+/// at dp = 0.05 m (the box 6 x 4 particles, 20 rows of water), 1.5 s with a 1 s ramp: the towed
+/// box keeps its prescribed speed exactly after the ramp, its twin holds x to rounding with free
+/// heave, and the comparison of the two runs is computed. The heave bound here (20% of the draft
+/// from the twin's rest level; 14.5% measured when this was written) is a regression guard at a
+/// resolution that puts 4 particles across the draft; the 2% is judged at the case's
+/// dp by `boomsph validate towed-box` (docs/validation.md, section 14).
+#[test]
+fn towed_box_in_the_open_channel_against_its_still_twin() {
+    let sets = [
+        "dp=0.05",
+        "time.end=1.5",
+        "bodies.0.x={ tow = -0.3, ramp = 1.0 }",
+    ];
+    let mut dirs = Vec::new();
+    for (name, vsets) in validate_bodies::TOWED_OPEN_VARIANTS {
+        let mut all: Vec<&str> = sets.to_vec();
+        all.extend_from_slice(vsets);
+        let c = common::builtin("towed-box", &all);
+        assert!(c.domain.periodic_x);
+        let dir = common::run_dir(&format!("bodies_open_{name}"));
+        let s = common::run_case(&c, &dir, 2, false);
+        assert_eq!(s["status"], "finished", "{name}");
+        dirs.push(dir);
+    }
+    let r = validate_bodies::towed_from_rest(&dirs[0], &dirs[1]).unwrap();
+    assert_eq!(r.towed.speed, -0.3);
+    assert!(
+        r.towed.speed_error <= 1e-12,
+        "speed off by {}",
+        r.towed.speed_error
+    );
+    assert!(
+        r.towed.tow_force < -1.0,
+        "tow force {} N/m",
+        r.towed.tow_force
+    );
+    let still = boomsph::validate::Table::read(&dirs[1].join("bodies.csv")).unwrap();
+    let x = still.column("box.x_m").unwrap();
+    assert!(
+        x.iter().all(|x| (x - 7.0).abs() < 1e-12),
+        "the still twin moved in x"
+    );
+    assert!(
+        r.heave_from_rest < 0.2 * r.towed.draft_expected,
+        "heave from the twin's level {} m",
+        r.heave_from_rest
+    );
+    // 1 m of water, 0.1 m draft, 0.3 m/s: the estimate printed beside the heave.
+    let expect = 0.09 / (2.0 * 9.81) * ((1.0f64 / 0.9).powi(2) - 1.0);
+    let sq = r.towed.squat_estimate.unwrap();
+    assert!(
+        (sq - expect).abs() < 1e-9,
+        "squat estimate {sq} m, {expect} m"
+    );
+}
