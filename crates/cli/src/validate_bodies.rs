@@ -357,7 +357,8 @@ pub struct TowedFromRest {
     pub mean_from_rest: f64,
 }
 
-/// The towed run `towed` against its still twin `still` (same case, x held).
+/// The towed run in `towed_run` against its still twin in `still_run` (same case, x held): the
+/// heave from the twin's rest level, and a figure `towed_vs_still.png` in `towed_run`.
 pub fn towed_from_rest(towed_run: &Path, still_run: &Path) -> Result<TowedFromRest> {
     let k = towed(towed_run)?;
     let case = crate::case::load_run_case(towed_run)?;
