@@ -112,6 +112,20 @@ fn mean_over(t: &[f64], y: &[f64], lo: f64, hi: f64) -> f64 {
     v.iter().sum::<f64>() / v.len().max(1) as f64
 }
 
+/// A body's heave z - z[0] against time as a plotted line, in mm.
+fn heave_series(label: &str, t: &[f64], z: &[f64], colour: usize) -> Series {
+    Series {
+        label: label.into(),
+        points: t
+            .iter()
+            .zip(z)
+            .map(|(a, b)| (*a, 1e3 * (b - z[0])))
+            .collect(),
+        line: true,
+        colour,
+    }
+}
+
 /// What the released floating box did.
 #[derive(Clone, Debug)]
 pub struct Heave {
@@ -306,16 +320,7 @@ pub fn towed(run: &Path) -> Result<Towed> {
             line: true,
             colour: 0,
         },
-        Series {
-            label: "heave z - z0 (mm)".into(),
-            points: t
-                .iter()
-                .zip(&z)
-                .map(|(a, b)| (*a, 1e3 * (b - z[0])))
-                .collect(),
-            line: true,
-            colour: 1,
-        },
+        heave_series("heave z - z0 (mm)", &t, &z, 1),
     ];
     line_plot(
         &run.join("towed.png"),
@@ -397,26 +402,8 @@ pub fn towed_from_rest(towed_run: &Path, still_run: &Path) -> Result<TowedFromRe
     let heave_from_rest = after.iter().fold(0.0f64, |m, d| m.max(d.abs()));
     let mean_from_rest = after.iter().sum::<f64>() / after.len() as f64;
     let series = vec![
-        Series {
-            label: "towed: z - z0 (mm)".into(),
-            points: t
-                .iter()
-                .zip(&z)
-                .map(|(a, b)| (*a, 1e3 * (b - z[0])))
-                .collect(),
-            line: true,
-            colour: 1,
-        },
-        Series {
-            label: "still twin: z - z0 (mm)".into(),
-            points: ts
-                .iter()
-                .zip(&zs)
-                .map(|(a, b)| (*a, 1e3 * (b - zs[0])))
-                .collect(),
-            line: true,
-            colour: 0,
-        },
+        heave_series("towed: z - z0 (mm)", &t, &z, 1),
+        heave_series("still twin: z - z0 (mm)", &ts, &zs, 0),
     ];
     line_plot(
         &towed_run.join("towed_vs_still.png"),
