@@ -79,23 +79,18 @@ fn body_points(b: &Body, dp: Real) -> Vec<Vector> {
         }
         return out;
     }
-    let pts = body_outline(b);
-    let poly = outline_arr(&pts);
-    let face = Surface::polyline(&pts, true);
-    let (lo, hi) = bounds(&poly);
+    let region = BodyRegion::new(&body_outline(b));
+    let (lo, hi) = bounds(&region.poly);
     let mut out = Vec::new();
     let n = ((hi - lo) / dp - Vector::splat(1e-6)).ceil();
     for i in 0..n.x as i64 {
         for j in 0..n.y as i64 {
             let p = lo + Vector::new((i as Real + 0.5) * dp, (j as Real + 0.5) * dp);
-            if !inside_polygon(p, &poly) {
+            if !region.contains(p) {
                 continue;
             }
-            if b.layers > 0 {
-                let d = face.nearest(p).map_or(0.0, |x| x.1);
-                if d > b.layers as Real * dp {
-                    continue;
-                }
+            if b.layers > 0 && region.depth(p) > b.layers as Real * dp {
+                continue;
             }
             out.push(p);
         }

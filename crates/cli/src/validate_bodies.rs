@@ -234,7 +234,8 @@ pub fn floating_box(run: &Path) -> Result<Heave> {
 pub struct Displacement {
     /// Mean fluid force on the body, vertical, over the last 0.5 s (N/m).
     pub fz: f64,
-    /// rho g B (level - bottom) with the measured surface level (N/m).
+    /// rho g B (min(level, top) - bottom) with the measured surface level (N/m): the weight of
+    /// the water the box displaces, whether it pierces the surface or lies under it.
     pub displaced_weight: f64,
 }
 
@@ -252,7 +253,10 @@ pub fn fixed_body(run: &Path) -> Result<Displacement> {
     let fz_m = mean_over(&t, &fz, t_end - 0.5, t_end);
     let level_m = mean_over(&tl, &level, t_end - 0.5, t_end);
     let g = case.physics.gravity[1].abs();
-    let displaced_weight = rho * g * w * (level_m - (z[0] - below));
+    let body = &case.bodies[0];
+    let height = body.max.zip(body.min).map_or(0.0, |(hi, lo)| hi[1] - lo[1]);
+    let bottom = z[0] - below;
+    let displaced_weight = rho * g * w * (level_m.min(bottom + height) - bottom);
     Ok(Displacement {
         fz: fz_m,
         displaced_weight,

@@ -70,6 +70,38 @@ fn fixed_box_carries_the_weight_of_the_displaced_water() {
     );
 }
 
+/// The same box held under water (its top 0.1 m below the surface) feels the weight of the water
+/// it displaces, rho g B H = 588.6 N/m, within the 2%: a body's buoyancy does not need a
+/// dry top face (checked because a towed boom pulled under, docs/results.md, loses its float's
+/// waterplane stiffness and rests on this). 0.01% was measured at dp = 0.02.
+#[test]
+fn submerged_box_carries_the_weight_of_the_displaced_water() {
+    let c = variant(
+        "fixed",
+        &[
+            "bodies.0.min=[1.85, 0.2]",
+            "bodies.0.max=[2.15, 0.4]",
+            "time.end=1.0",
+        ],
+    );
+    let dir = common::run_dir("bodies_submerged");
+    common::run_case(&c, &dir, 2, false);
+    let d = validate_bodies::fixed_body(&dir).unwrap();
+    let expected = 1000.0 * 9.81 * 0.3 * 0.2;
+    assert!(
+        (d.displaced_weight - expected).abs() < 1e-9 * expected,
+        "displaced weight {} N/m, rho g B H = {expected} N/m",
+        d.displaced_weight
+    );
+    let rel = (d.fz - expected).abs() / expected;
+    assert!(
+        rel <= 0.02,
+        "fluid force {:.2} N/m, displaced weight {expected:.2} N/m ({:.2}%)",
+        d.fz,
+        100.0 * rel
+    );
+}
+
 /// The prescribed x speed is exact after the ramp, the tow line pulls against the drag, and the
 /// free heave stays bounded: the `validate` set-up (12 m tank, coefh 1.75) with a 1 s ramp and
 /// 2 s. The 2% is checked at full resolution by `validate floating-box` (not met: the
