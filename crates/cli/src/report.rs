@@ -55,6 +55,82 @@ impl Table {
     }
 }
 
+/// The boom's motion and tow load over a time window, from a run's bodies.csv.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoomMotion {
+    /// Start of the window (s).
+    pub from_s: f64,
+    /// End of the window: the last row of bodies.csv (s).
+    pub to_s: f64,
+    /// Mean of z - z0 over the window (m; z0 the boom's start, negative: sunk).
+    pub heave_mean: f64,
+    /// Lowest z - z0 in the window (m).
+    pub heave_lowest: f64,
+    /// Mean tow-line force toward the front over the window (N per metre of boom): what the
+    /// prescribed tow supplies beyond the fluid's pull.
+    pub tow_force_mean: f64,
+    /// The skirt's forward reach (m; docs/boom.md).
+    pub forward_reach: f64,
+    /// The heave the tow's load on the skirt explains for `tow_force_mean` (m;
+    /// `BoomGeometry::skirt_load_heave`); None for a case without a boom.
+    pub skirt_load_heave: Option<f64>,
+}
+
+/// The boom's mean and lowest heave and its mean tow force over the rows of RUN/bodies.csv at
+/// or after `from_s` (s). Ok(None) when the run has no boom, no bodies.csv or no rows in the
+/// window.
+pub fn boom_motion(run: &Path, from_s: f64) -> Result<Option<BoomMotion>> {
+    let path = run.join("bodies.csv");
+    if !path.exists() {
+        return Ok(None);
+    }
+    let case = crate::case::load_run_case(run)?;
+    if case.boom.is_none() {
+        return Ok(None);
+    }
+    let t = Table::read(&path)?;
+    let (Some(ts), Some(z), Some(fx)) = (
+        t.col("time_s"),
+        t.col("boom.z_m"),
+        t.col("boom.constraint_fx_N_per_m"),
+    ) else {
+        return Ok(None);
+    };
+    let Some(&z0) = z.first() else {
+        return Ok(None);
+    };
+    let rows: Vec<usize> = (0..ts.len())
+        .filter(|&k| ts[k] >= from_s - 1e-9 && z[k].is_finite() && fx[k].is_finite())
+        .collect();
+    let (Some(&first), Some(&last)) = (rows.first(), rows.last()) else {
+        return Ok(None);
+    };
+    let n = rows.len() as f64;
+    let heave_mean = rows.iter().map(|&k| z[k] - z0).sum::<f64>() / n;
+    let heave_lowest = rows
+        .iter()
+        .map(|&k| z[k] - z0)
+        .fold(f64::INFINITY, f64::min);
+    // The tow line pulls toward -x: the constraint force's x component, sign turned.
+    let tow_force_mean = -rows.iter().map(|&k| fx[k]).sum::<f64>() / n;
+    let geometry = crate::boom::boom_body(&case)?.map(|(_, g)| g);
+    Ok(Some(BoomMotion {
+        from_s: ts[first],
+        to_s: ts[last],
+        heave_mean,
+        heave_lowest,
+        tow_force_mean,
+        forward_reach: geometry.as_ref().map_or(0.0, |g| g.forward_reach()),
+        skirt_load_heave: geometry.map(|g| {
+            g.skirt_load_heave(
+                tow_force_mean,
+                crate::boom::water_density(&case),
+                -case.physics.gravity[1],
+            )
+        }),
+    }))
+}
+
 /// Writes RUN/report/*.png and RUN/report.md; returns the Markdown.
 pub fn report(run: &Path) -> Result<String> {
     let summary: Value = serde_json::from_str(
@@ -241,35 +317,23 @@ pub fn report(run: &Path) -> Result<String> {
             )?;
             figures.push(("Tow force".into(), "tow_force.png".into()));
         }
-        let late = |col: &str| -> Option<f64> {
-            let (ts, v) = (t.col("time_s")?, t.col(col)?);
-            let t_end = *ts.last()?;
-            let w: Vec<f64> = ts
-                .iter()
-                .zip(&v)
-                .filter(|(a, _)| **a >= 0.5 * t_end)
-                .map(|(_, b)| *b)
-                .collect();
-            Some(w.iter().sum::<f64>() / w.len().max(1) as f64)
-        };
-        if let (Some(z), Some(f)) = (late("boom.z_m"), late("boom.constraint_fx_N_per_m")) {
+        if let Some(m) = boom_motion(
+            run,
+            0.5 * summary["time_physical_s"].as_f64().unwrap_or(0.0),
+        )? {
             let _ = writeln!(
                 md,
-                "## Boom\n\n- mean heave over the second half of the run: {:.4} m from the start ({:.1}% of the draft)\n- mean tow force over the second half: {:.1} N per metre of boom",
-                z - z0,
-                100.0 * (z - z0) / case.boom.as_ref().map_or(1.0, |b| b.draft()),
-                -f
+                "## Boom\n\n- mean heave over the second half of the run: {:.4} m from the start ({:.1}% of the draft); lowest {:.4} m\n- mean tow force over the second half: {:.1} N per metre of boom",
+                m.heave_mean,
+                100.0 * m.heave_mean / case.boom.as_ref().map_or(1.0, |b| b.draft()),
+                m.heave_lowest,
+                m.tow_force_mean
             );
-            if let Some((_, g)) = crate::boom::boom_body(&case)? {
+            if let Some(h) = m.skirt_load_heave {
                 let _ = writeln!(
                     md,
                     "- the tow's load on the skirt (its forward reach {:.3} m; docs/boom.md, \"Heave of a towed boom\") explains a heave of {:.4} m\n",
-                    g.forward_reach(),
-                    g.skirt_load_heave(
-                        -f,
-                        crate::boom::water_density(&case),
-                        -case.physics.gravity[1]
-                    )
+                    m.forward_reach, h
                 );
             }
         }

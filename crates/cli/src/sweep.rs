@@ -360,9 +360,11 @@ struct Outcome {
     failure_time: Option<f64>,
     mode: String,
     t_end: f64,
+    /// The boom's heave and tow force from the end of the tow ramp to the end of the run.
+    motion: Option<crate::report::BoomMotion>,
 }
 
-fn outcome(dir: &Path) -> Outcome {
+fn outcome(dir: &Path, case: &Case) -> Outcome {
     let Some(v) = std::fs::read_to_string(dir.join("summary.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<Value>(&t).ok())
@@ -382,11 +384,27 @@ fn outcome(dir: &Path) -> Outcome {
         failure_time: o["failure"]["time_s"].as_f64(),
         mode: o["failure"]["mode"].as_str().unwrap_or("").to_string(),
         t_end: v["time_physical_s"].as_f64().unwrap_or(0.0),
+        motion: case
+            .boom
+            .as_ref()
+            .and_then(|b| crate::report::boom_motion(dir, b.ramp).ok().flatten()),
     }
 }
 
+/// A number with `digits` decimals, or nothing; a zero prints without a sign.
 fn opt(x: Option<f64>, digits: usize) -> String {
-    x.map_or(String::new(), |v| format!("{v:.digits$}"))
+    x.map_or(String::new(), |v| {
+        format!("{:.digits$}", if v == 0.0 { 0.0 } else { v })
+    })
+}
+
+/// The quantities table.md tabulates, one table each.
+#[derive(Clone, Copy)]
+enum Metric {
+    Retention,
+    Failure,
+    TowForce,
+    Heave,
 }
 
 /// Writes results.csv and table.md; returns table.md's text.
@@ -399,9 +417,13 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
                 && r.waves == c.waves
         })
     };
-    let outcomes: Vec<Outcome> = all.iter().map(|c| outcome(&out.join(c.label()))).collect();
+    let outcomes: Vec<Outcome> = all
+        .iter()
+        .zip(cases)
+        .map(|(c, case)| outcome(&out.join(c.label()), case))
+        .collect();
     let mut csv = String::from(
-        "run,boom,oil,speed_m_s,waves,dp_m,status,time_s,retention_length_m,retention_length_late_mean_m,escaped_fraction,failure_step,failure_time_s,failure_mode,reference_retention_length_m,retention_difference_rel,reference_failure_step,failure_step_difference\n",
+        "run,boom,oil,speed_m_s,waves,dp_m,status,time_s,retention_length_m,retention_length_late_mean_m,escaped_fraction,failure_step,failure_time_s,failure_mode,reference_retention_length_m,retention_difference_rel,reference_failure_step,failure_step_difference,heave_mean_m,heave_lowest_m,tow_force_mean_N_per_m,skirt_load_heave_m\n",
     );
     for ((c, o), case) in all.iter().zip(&outcomes).zip(cases) {
         let r = find_ref(c);
@@ -417,7 +439,7 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
         };
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{},{:.3},{},{},{},{},{},\"{}\",{},{},{},{}",
+            "{},{},{},{},{},{},{},{:.3},{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{}",
             c.label(),
             c.boom,
             c.oil,
@@ -435,7 +457,11 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
             opt(rr, 3),
             drel,
             rf.map_or(String::new(), |k| k.to_string()),
-            dfail
+            dfail,
+            opt(o.motion.map(|m| m.heave_mean), 4),
+            opt(o.motion.map(|m| m.heave_lowest), 4),
+            opt(o.motion.map(|m| m.tow_force_mean), 1),
+            opt(o.motion.and_then(|m| m.skirt_load_heave), 4),
         );
     }
     crate::output::write_atomic(&out.join("results.csv"), csv.as_bytes())?;
@@ -462,9 +488,20 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
                 "## {speed:.2} m/s, {}\n",
                 if waves { "waves" } else { "calm water" }
             );
-            for (what, is_len) in [
-                ("Retention length (m)", true),
-                ("Failure step (0.1 s output steps; - = no failure)", false),
+            for (what, row_of) in [
+                ("Retention length (m)", Metric::Retention),
+                (
+                    "Failure step (0.1 s output steps; - = no failure)",
+                    Metric::Failure,
+                ),
+                (
+                    "Tow force from the end of the tow ramp to the end of the run, mean (N per metre of boom)",
+                    Metric::TowForce,
+                ),
+                (
+                    "Boom heave from its start over the same window, mean / lowest (m; negative: sunk)",
+                    Metric::Heave,
+                ),
             ] {
                 let _ = writeln!(md, "{what}:\n");
                 let _ = writeln!(
@@ -492,16 +529,26 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
                         let (o, r) = (&outcomes[k], find_ref(&all[k]));
                         let ours = if o.status == "not run" {
                             "not run".to_string()
-                        } else if is_len {
-                            opt(o.retention, 3)
                         } else {
-                            o.failure_step.map_or("-".into(), |k| k.to_string())
+                            match row_of {
+                                Metric::Retention => opt(o.retention, 3),
+                                Metric::Failure => {
+                                    o.failure_step.map_or("-".into(), |k| k.to_string())
+                                }
+                                Metric::TowForce => opt(o.motion.map(|m| m.tow_force_mean), 0),
+                                Metric::Heave => o.motion.map_or(String::new(), |m| {
+                                    format!("{:.3} / {:.3}", m.heave_mean, m.heave_lowest)
+                                }),
+                            }
                         };
-                        let theirs = if is_len {
-                            r.and_then(|r| r.retention_length)
-                                .map(|x| format!("{x:.3}"))
-                        } else {
-                            r.and_then(|r| r.failure_step).map(|x| x.to_string())
+                        let theirs = match row_of {
+                            Metric::Retention => r
+                                .and_then(|r| r.retention_length)
+                                .map(|x| format!("{x:.3}")),
+                            Metric::Failure => {
+                                r.and_then(|r| r.failure_step).map(|x| x.to_string())
+                            }
+                            Metric::TowForce | Metric::Heave => None,
                         };
                         let _ = write!(
                             row,

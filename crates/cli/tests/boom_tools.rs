@@ -74,7 +74,7 @@ fn sweep_runs_the_matrix_once_and_tabulates_it() {
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(
         dir.join("s.toml"),
-        "name = \"t\"\ncase = \"boom-short\"\nbooms = [\"A\", \"C\"]\nwaves = [false]\nset = [\"time.end=0.2\"]\n\
+        "name = \"t\"\ncase = \"boom-short\"\nbooms = [\"A\", \"C\"]\nwaves = [false]\nset = [\"time.end=0.2\", \"boom.ramp=0.1\"]\n\
          reference = [{ boom = \"C\", oil = \"heavy-oil\", speed = 0.3, waves = false, retention_length = 0.5 }]\n",
     )
     .unwrap();
@@ -106,6 +106,23 @@ fn sweep_runs_the_matrix_once_and_tabulates_it() {
     assert!(
         cols[6] == "finished" && (diff - (ours / 0.5 - 1.0)).abs() < 1e-3,
         "{c}"
+    );
+    // The boom's heave and tow force after the ramp (0.1-0.2 s): the boom is pulled forward
+    // through the water, so the tow line pulls toward the front; the lowest heave is at most
+    // the mean; C's bent skirt gives a load-model heave, A's vertical one none.
+    let num = |r: &str, k: usize| -> f64 { r.split(',').nth(k).unwrap().parse().unwrap() };
+    let a = rows
+        .iter()
+        .find(|r| r.starts_with("A-heavy-oil-0.30-calm"))
+        .unwrap();
+    for r in [a, c] {
+        assert!(num(r, 19) <= num(r, 18) && num(r, 20) > 0.0, "{r}");
+    }
+    assert!(num(c, 21) < 0.0 && num(a, 21) == 0.0, "{c}\n{a}");
+    let md = std::fs::read_to_string(dir.join("sw/table.md")).unwrap();
+    assert!(
+        md.contains("Tow force from the end of the tow ramp"),
+        "{md}"
     );
     // Again: nothing is run a second time.
     let again = boomsph(&["sweep", "s.toml", "--out", "sw"], &dir);
