@@ -144,7 +144,16 @@ pub fn report(run: &Path) -> Result<String> {
     let case = crate::case::load_run_case(run)?;
     let dir: PathBuf = run.join("report");
     std::fs::create_dir_all(&dir)?;
-    let mut md = format!("# Run `{}`: {}\n\n", case.name, case.description);
+    // The case's description is the text of the case file, written before any `--set` (a
+    // sweep's runs all carry their base case's): the settings that differ are stated below.
+    let folder = run.file_name().map_or_else(
+        || run.display().to_string(),
+        |f| f.to_string_lossy().into_owned(),
+    );
+    let mut md = format!(
+        "# Run `{folder}`\n\nCase `{}`; its description, as written before any `--set`: {}\n\n",
+        case.name, case.description
+    );
     let _ = writeln!(
         md,
         "Status: {}; physical time {:.2} s; dp = {} m; {} fluid particles; wall time {:.0} s on {} threads.\n",
@@ -158,9 +167,18 @@ pub fn report(run: &Path) -> Result<String> {
     if let Some(b) = &case.boom {
         let _ = writeln!(
             md,
-            "Boom type {}, towed at {} m/s; oil `{}`; float {} x {} m at draft {} m; skirt {} m (H1 = {:.3} m).\n",
+            "Boom type {}, towed at {} m/s, {}; oil `{}`; float {} x {} m at draft {} m; skirt {} m (H1 = {:.3} m).\n",
             b.kind,
             b.speed,
+            if case
+                .bodies
+                .iter()
+                .any(|d| matches!(d.x, crate::case::DofSpec::Waves { .. }))
+            {
+                "waves"
+            } else {
+                "calm water"
+            },
             case.oil,
             b.float_width,
             b.float_height,
