@@ -53,10 +53,12 @@ fn outline_arr(pts: &[Vector]) -> Vec<[f64; 2]> {
     pts.iter().map(|p| [p.x, p.y]).collect()
 }
 
-/// The particles of a body: the points lo + (i + 1/2) dp of a lattice aligned with the lower-left
-/// corner lo of its bounding box (so that a box's rows lie dp/2 inside its faces) that fall
-/// inside its outline, all of them or those within `layers` dp of the face.
-fn body_points(b: &Body, dp: Real) -> Vec<Vector> {
+/// The particles of a body. A box: the points lo + (i + 1/2) dp of a lattice aligned with its
+/// lower-left corner lo (so that its rows lie dp/2 inside its faces), all of them or those within
+/// `layers` dp of the face. A polygon: rows parallel to its faces (`polygon_rows`), `layers` of
+/// them, or when it is filled (`layers = 0`) `face_rows` of them and the lattice inside those. A
+/// polyline: rows parallel to its centre line across its thickness.
+fn body_points(b: &Body, dp: Real, face_rows: u32) -> Vec<Vector> {
     if let Some(p) = &b.particles {
         return p.clone();
     }
@@ -82,6 +84,20 @@ fn body_points(b: &Body, dp: Real) -> Vec<Vector> {
     let region = BodyRegion::new(&body_outline(b));
     let (lo, hi) = bounds(&region.poly);
     let mut out = Vec::new();
+    // A polygon's faces need not lie along the lattice: its rows follow the faces, so that every
+    // face has particles dp/2, 3 dp/2, ... inside it as a box's have (on a lattice a slanted face
+    // is a staircase, and the fluid's force on it was 7% off at 12 particles across:
+    // docs/validation.md, section 13).
+    let lattice_from = if b.shape == "polygon" {
+        let rows = if b.layers > 0 { b.layers } else { face_rows };
+        out = polygon_rows(&region, dp, rows);
+        if b.layers > 0 {
+            return out;
+        }
+        rows as Real * dp
+    } else {
+        -1.0
+    };
     let n = ((hi - lo) / dp - Vector::splat(1e-6)).ceil();
     for i in 0..n.x as i64 {
         for j in 0..n.y as i64 {
@@ -92,7 +108,60 @@ fn body_points(b: &Body, dp: Real) -> Vec<Vector> {
             if b.layers > 0 && region.depth(p) > b.layers as Real * dp {
                 continue;
             }
+            if region.depth(p) <= lattice_from {
+                continue;
+            }
             out.push(p);
+        }
+    }
+    out
+}
+
+/// `rows` rows of particles parallel to the faces of a polygon, the k-th at depth (k + 1/2) dp:
+/// each face's line moved inward by that depth, cut where it meets its neighbours' (a mitred
+/// inward offset), with particles from one corner to the next about dp apart, the corner
+/// included. A face that the offset consumes (short faces at depth) is skipped, and a point that
+/// lies nearer another face than its row's depth is dropped. Either orientation.
+fn polygon_rows(region: &BodyRegion, dp: Real, rows: u32) -> Vec<Vector> {
+    let poly: Vec<Vector> = region.poly.iter().map(|p| v(*p)).collect();
+    let n = poly.len();
+    let area2: Real = (0..n).map(|i| poly[i].perp_dot(poly[(i + 1) % n])).sum();
+    let turn = area2.signum();
+    let dirs: Vec<Vector> = (0..n)
+        .map(|i| (poly[(i + 1) % n] - poly[i]).normalize_or_zero())
+        .collect();
+    // Inward normals: to the left of the direction of travel for a counter-clockwise outline.
+    let inward: Vec<Vector> = dirs.iter().map(|t| t.perp() * turn).collect();
+    let mut out = Vec::new();
+    for k in 0..rows {
+        let d = (k as Real + 0.5) * dp;
+        // Corner i of the offset outline: where offset faces i - 1 and i meet.
+        let corners: Vec<Vector> = (0..n)
+            .map(|i| {
+                let j = (i + n - 1) % n;
+                let (a, ta) = (poly[j] + inward[j] * d, dirs[j]);
+                let (b, tb) = (poly[i] + inward[i] * d, dirs[i]);
+                let den = ta.perp_dot(tb);
+                if den.abs() < 1e-12 {
+                    b
+                } else {
+                    a + ta * ((b - a).perp_dot(tb) / den)
+                }
+            })
+            .collect();
+        for i in 0..n {
+            let (a, b) = (corners[i], corners[(i + 1) % n]);
+            let len = (b - a).dot(dirs[i]);
+            if dirs[i] == Vector::ZERO || len <= 1e-9 * dp {
+                continue;
+            }
+            let m = ((len / dp).round() as i64).max(1);
+            for j in 0..m {
+                let p = a + (b - a) * (j as Real / m as Real);
+                if region.depth(p) >= d - 0.25 * dp {
+                    out.push(p);
+                }
+            }
         }
     }
     out
@@ -568,6 +637,18 @@ pub fn build(c: &Case) -> Result<Setup> {
         // estimate: the mass, doubled by the water moving with it (boom-short: 2 s measured,
         // 1.8 s by this), over the stiffness rho g W.
         let b = c.boom.as_ref().expect("boom");
+        if b.pitch == "free" {
+            let gm = g.pitch_metacentric_height(b.ballast);
+            if gm <= 0.0 {
+                warnings.push(format!(
+                    "boom.pitch = \"free\" but the boom is unstable in pitch: its metacentric height is {gm:.3} m (centre of mass above the metacentre), so it will capsize; {}",
+                    g.ballast_for_pitch_stability().map_or_else(
+                        || "no ballast up to its whole mass makes it stable".to_string(),
+                        |m| format!("boom.ballast above {m:.1} kg/m (of its {:.1} kg/m) at the skirt's tip makes it stable", g.mass)
+                    )
+                ));
+            }
+        }
         let stiffness =
             crate::boom::water_density(c) * -c.physics.gravity[1] * (g.rear_x - g.front_x);
         let period = std::f64::consts::TAU * (2.0 * g.mass / stiffness).sqrt();
@@ -697,7 +778,12 @@ pub fn build(c: &Case) -> Result<Setup> {
             "{displaced} fluid lattice points inside bodies (or closer than dp/2 to their faces) were left out"
         ));
     }
-    let body_pts: Vec<Vec<Vector>> = all_bodies.iter().map(|b| body_points(b, dp)).collect();
+    // A filled polygon body's face-parallel rows: every row the kernel reaches from fluid at
+    // its face, and one more.
+    let body_pts: Vec<Vec<Vector>> = all_bodies
+        .iter()
+        .map(|b| body_points(b, dp, need + 1))
+        .collect();
     for b in &all_bodies {
         if let (Some(lo), Some(hi)) = (b.min, b.max) {
             let n = [(hi[0] - lo[0]) / dp, (hi[1] - lo[1]) / dp];
@@ -790,15 +876,23 @@ pub fn build(c: &Case) -> Result<Setup> {
     if wall_pts.is_empty() {
         warnings.push("the case has no walls: the fluid will fall freely".into());
     }
-    // Fluid near a sloping or curved face is off the walls' lattice: its distance to the face
-    // is not an odd multiple of dp/2.
+    // Fluid near a sloping or curved face (of a wall or a body) is off the walls' lattice: its
+    // distance to the face is not an odd multiple of dp/2.
     let h_est = c.physics.coefh * 2f64.sqrt() * dp;
     let misfit = fluid_unique
         .iter()
         .filter(|(p, _)| {
+            // A body's convex corner is nearest to the fluid diagonally off it, at a distance
+            // that is no multiple of dp/2 on any lattice: only its faces count.
+            let body_faces = regions.iter().filter_map(|r| {
+                r.face
+                    .nearest(*p)
+                    .filter(|(q, _)| r.poly.iter().all(|c| (v(*c) - *q).length() > 1e-9 * dp))
+            });
             let d = surfaces
                 .iter()
                 .filter_map(|s| s.nearest(*p))
+                .chain(body_faces)
                 .map(|(_, d)| d)
                 .fold(f64::INFINITY, f64::min);
             let k = d / dp - 0.5;
@@ -836,7 +930,7 @@ pub fn build(c: &Case) -> Result<Setup> {
         }
     } else if misfit > 0 {
         warnings.push(format!(
-            "{misfit} fluid particles near sloping or curved wall faces are off the walls' lattice; the run will start with a jolt there: set geometry.relax = 200 to relax them first"
+            "{misfit} fluid particles near sloping or curved wall or body faces are off the walls' lattice; the run will start with a jolt there: set geometry.relax = 200 to relax them first"
         ));
     }
 
@@ -1400,6 +1494,66 @@ mod tests {
             let c = crate::case::load(&crate::case::source(name).unwrap(), &[]).unwrap();
             let text = crate::case::to_toml(&c);
             assert_eq!(case(&text), c, "{name}");
+        }
+    }
+    /// A polygon body's particles lie in rows parallel to its faces: for a box turned by 15
+    /// degrees, every particle of the first `rows` rows sits (k + 1/2) dp inside its nearest face
+    /// and no two come closer than 0.7 dp; the same outline turned back to the axes gives exactly
+    /// a box body's lattice.
+    #[test]
+    fn polygon_body_rows_follow_its_faces() {
+        let dp = 0.025;
+        let turned = |deg: f64| -> Vec<[f64; 2]> {
+            let (s, c) = deg.to_radians().sin_cos();
+            [(-0.15, -0.1), (0.15, -0.1), (0.15, 0.1), (-0.15, 0.1)]
+                .iter()
+                .map(|(x, z)| [2.0 + x * c - z * s, 0.5 + x * s + z * c])
+                .collect()
+        };
+        let body = |shape: &str, points: Option<Vec<[f64; 2]>>, layers: u32| {
+            let mut c = case(&format!(
+                "{HEAD}[[geometry.fluid]]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [4.0, 0.5]\n[[bodies]]\nname = \"b\"\nshape = \"box\"\nmin = [1.85, 0.4]\nmax = [2.15, 0.6]\ndensity = 500.0\nlayers = {layers}\n"
+            ));
+            let mut b = c.bodies.remove(0);
+            if let Some(p) = points {
+                b.shape = shape.into();
+                b.points = Some(p);
+                b.min = None;
+                b.max = None;
+            }
+            b
+        };
+        let b = body("polygon", Some(turned(15.0)), 3);
+        let region = BodyRegion::new(&body_outline(&b));
+        let pts = body_points(&b, dp, 4);
+        assert!(!pts.is_empty());
+        for p in &pts {
+            let k = region.depth(*p) / dp - 0.5;
+            assert!(
+                (k - k.round()).abs() < 1e-9 && (0..3).contains(&(k.round() as i64)),
+                "{p:?} at depth {k} + 1/2 dp"
+            );
+        }
+        for (i, p) in pts.iter().enumerate() {
+            for q in &pts[i + 1..] {
+                assert!((*p - *q).length() > 0.7 * dp, "{p:?} and {q:?}");
+            }
+        }
+        // Filled: the face rows, then the lattice deeper in; nothing outside.
+        let filled = body("polygon", Some(turned(15.0)), 0);
+        let all = body_points(&filled, dp, 2);
+        assert!(all.len() > pts.len() / 2 && all.iter().all(|p| region.contains(*p)));
+        // Back on the axes the rows are the box's lattice.
+        for layers in [0, 2] {
+            let a = body_points(&body("polygon", Some(turned(0.0)), layers), dp, 2);
+            let b = body_points(&body("box", None, layers), dp, 2);
+            assert_eq!(a.len(), b.len(), "layers {layers}");
+            for p in &a {
+                assert!(
+                    b.iter().any(|q| (*p - *q).length() < 1e-9),
+                    "{p:?} is not a box lattice point (layers {layers})"
+                );
+            }
         }
     }
 }

@@ -67,6 +67,12 @@ fn box_body(case: &Case) -> Result<(f64, f64, f64, f64)> {
         b.density * w * h
     };
     let cz = b.center.map_or(0.5 * (min[1] + max[1]), |c| c[1]);
+    Ok((w, cz - min[1], mass, water_density(case)))
+}
+
+/// The rest density of the case's first fluid shape's liquid, the water the body floats in
+/// (kg/m^3).
+fn water_density(case: &Case) -> f64 {
     let fluid = case
         .geometry
         .fluid
@@ -76,7 +82,7 @@ fn box_body(case: &Case) -> Result<(f64, f64, f64, f64)> {
             | crate::case::FluidShape::Polygon { fluid, .. } => fluid.clone(),
         })
         .unwrap_or_else(|| "water".into());
-    Ok((w, cz - min[1], mass, case.fluids[&fluid].rho0))
+    case.fluids[&fluid].rho0
 }
 
 /// The mean free-surface level (m) over the elevation gauges at each gauges.csv row.
@@ -229,37 +235,75 @@ pub fn floating_box(run: &Path) -> Result<Heave> {
     })
 }
 
-/// A body held fixed: the fluid's vertical force against the weight of the water it displaces.
+/// A body held fixed: the fluid's vertical force and moment against the hydrostatic load of the
+/// water it displaces.
 #[derive(Clone, Debug)]
 pub struct Displacement {
     /// Mean fluid force on the body, vertical, over the last 0.5 s (N/m).
     pub fz: f64,
-    /// rho g B (min(level, top) - bottom) with the measured surface level (N/m): the weight of
-    /// the water the box displaces, whether it pierces the surface or lies under it.
+    /// rho g A with A the body's outline clipped to the measured mean surface level (m^2): the
+    /// weight of the water the body displaces, whether it pierces the surface or lies under it
+    /// (N/m).
     pub displaced_weight: f64,
+    /// Mean fluid moment on the body about its centre of mass over the last 0.5 s (N m/m,
+    /// counter-clockwise positive).
+    pub moment: f64,
+    /// The hydrostatic moment about the centre of mass: the displaced weight acting up through
+    /// the centroid B of the clipped outline, rho g A (x_B - x_G) (N m/m): the righting moment of
+    /// a heeled floating body.
+    pub hydrostatic_moment: f64,
 }
 
-/// Buoyancy of the fixed body.
+/// The outline of a box or polygon body (m).
+fn outline(b: &crate::case::Body) -> Result<Vec<sph::math::Vector>> {
+    use sph::math::Vector;
+    match (b.min, b.max, &b.points) {
+        (Some(lo), Some(hi), _) => Ok(vec![
+            Vector::new(lo[0], lo[1]),
+            Vector::new(hi[0], lo[1]),
+            Vector::new(hi[0], hi[1]),
+            Vector::new(lo[0], hi[1]),
+        ]),
+        (_, _, Some(p)) if b.shape == "polygon" => {
+            Ok(p.iter().map(|q| Vector::new(q[0], q[1])).collect())
+        }
+        _ => bail!("the fixed-body check needs a box or polygon body"),
+    }
+}
+
+/// Buoyancy and hydrostatic moment of the fixed body (a box or a polygon), against the surface
+/// level its elevation gauges measure.
 pub fn fixed_body(run: &Path) -> Result<Displacement> {
     let case = crate::case::load_run_case(run)?;
-    let (w, below, _, rho) = box_body(&case)?;
-    let name = &case.bodies[0].name;
+    let rho = water_density(&case);
+    let body = case
+        .bodies
+        .first()
+        .ok_or_else(|| anyhow!("the case has no body"))?;
+    let name = &body.name;
     let b = Table::read(&run.join("bodies.csv"))?;
     let t = b.column("time_s")?;
     let fz = b.column(&format!("{name}.fz_N_per_m"))?;
-    let z = b.column(&format!("{name}.z_m"))?;
+    let moment = b.column(&format!("{name}.moment_Nm_per_m"))?;
     let (tl, level) = mean_level(run, &case)?;
     let t_end = *t.last().ok_or_else(|| anyhow!("bodies.csv is empty"))?;
-    let fz_m = mean_over(&t, &fz, t_end - 0.5, t_end);
     let level_m = mean_over(&tl, &level, t_end - 0.5, t_end);
     let g = case.physics.gravity[1].abs();
-    let body = &case.bodies[0];
-    let height = body.max.zip(body.min).map_or(0.0, |(hi, lo)| hi[1] - lo[1]);
-    let bottom = z[0] - below;
-    let displaced_weight = rho * g * w * (level_m.min(bottom + height) - bottom);
+    let shape = outline(body)?;
+    let (_, centroid, _) = sph::bodies::polygon_properties(&shape);
+    let centre = body.center.map_or(centroid.x, |c| c[0]);
+    let wet = crate::boom::clip_below(&shape, level_m);
+    let (area, buoyancy_centre, _) = if wet.len() >= 3 {
+        sph::bodies::polygon_properties(&wet)
+    } else {
+        (0.0, centroid, 0.0)
+    };
+    let displaced_weight = rho * g * area;
     Ok(Displacement {
-        fz: fz_m,
+        fz: mean_over(&t, &fz, t_end - 0.5, t_end),
         displaced_weight,
+        moment: mean_over(&t, &moment, t_end - 0.5, t_end),
+        hydrostatic_moment: displaced_weight * (buoyancy_centre.x - centre),
     })
 }
 

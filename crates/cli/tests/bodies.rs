@@ -102,6 +102,113 @@ fn submerged_box_carries_the_weight_of_the_displaced_water() {
     );
 }
 
+/// A box heeled by 15 degrees and held fixed with its centre on the water line carries the weight
+/// of the water it displaces and feels the hydrostatic righting moment about its centre.
+/// Reference: hydrostatics; for this wall-sided box (0.3 x 0.2 m, draft T = 0.1 m, centre of mass
+/// G on the water line) the righting arm is GZ = sin(theta) (GM + BM tan^2(theta) / 2) with
+/// BM = B^2 / (12 T) and GM = KB + BM - KG = T/2 + BM - T (G on the water line), a naval architect's textbook
+/// formula, which the clipped-outline moment of `fixed_body` must reproduce. The fluid is relaxed
+/// onto the slanted faces first (`geometry.relax`; without it the square lattice leaves gaps of
+/// dp/2 to 3 dp/2 there and the force is 5% high at 1.5 s, relaxing over some 3 s). Tolerances:
+/// the issue's 2% on the vertical force (+1.6% here at dp = 0.025, +1.4% at 0.0125,
+/// docs/validation.md section 13); on the moment 20% of the righting moment (2.1 N m/m), which is
+/// 1% of the buoyancy times the half-width, the size of the moment one face's pressure makes and
+/// the scale on which the SPH sums err (+9% here, +1.1% at dp = 0.0125).
+#[test]
+fn heeled_box_feels_the_hydrostatic_righting_moment() {
+    let theta: f64 = 15f64.to_radians();
+    let (c, s) = (theta.cos(), theta.sin());
+    let corners: Vec<String> = [(-0.15, -0.1), (0.15, -0.1), (0.15, 0.1), (-0.15, 0.1)]
+        .iter()
+        .map(|(x, z)| format!("[{}, {}]", 2.0 + x * c - z * s, 0.5 + x * s + z * c))
+        .collect();
+    let text = format!(
+        r#"
+name = "heeled"
+dp = 0.025
+[time]
+end = 1.5
+output = 0.5
+gauges = 0.01
+[geometry]
+relax = 200
+[[geometry.fluid]]
+shape = "box"
+min = [0.0, 0.0]
+max = [4.0, 0.5]
+[[geometry.wall]]
+shape = "tank"
+min = [0.0, 0.0]
+max = [4.0, 0.9]
+layers = 3
+[[bodies]]
+name = "box"
+shape = "polygon"
+points = [{}]
+density = 500.0
+x = "locked"
+z = "locked"
+rotation = "locked"
+[[damping]]
+x0 = 1.2
+x1 = 0.0
+[[damping]]
+x0 = 2.8
+x1 = 4.0
+[[gauges]]
+kind = "elevation"
+name = "eta_left"
+x = 1.4
+[[gauges]]
+kind = "elevation"
+name = "eta_right"
+x = 2.6
+"#,
+        corners.join(", ")
+    );
+    let case = boomsph::case::load(
+        &boomsph::case::Source {
+            label: "heeled".into(),
+            text,
+        },
+        &[],
+    )
+    .unwrap();
+    let dir = common::run_dir("bodies_heeled");
+    common::run_case(&case, &dir, 2, false);
+    let d = validate_bodies::fixed_body(&dir).unwrap();
+    // The reference moment: the textbook righting arm, for the half of the box under water.
+    let (b, t) = (0.3, 0.1);
+    let bm = b * b / (12.0 * t);
+    let gm = 0.5 * t + bm - t;
+    let gz = s * (gm + 0.5 * bm * theta.tan().powi(2));
+    let weight = 1000.0 * 9.81 * b * t;
+    let righting = -weight * gz;
+    assert!(
+        (d.displaced_weight - weight).abs() < 0.01 * weight
+            && (d.hydrostatic_moment - righting).abs() < 0.01 * righting.abs(),
+        "clipped outline: {} N/m, {} N m/m; textbook {weight} N/m, {righting} N m/m",
+        d.displaced_weight,
+        d.hydrostatic_moment
+    );
+    let rel = (d.fz - d.displaced_weight).abs() / d.displaced_weight;
+    assert!(
+        rel <= 0.02,
+        "fluid force {:.2} N/m, displaced weight {:.2} N/m ({:.2}%)",
+        d.fz,
+        d.displaced_weight,
+        100.0 * rel
+    );
+    let mrel = (d.moment - d.hydrostatic_moment).abs() / d.hydrostatic_moment.abs();
+    assert!(
+        mrel <= 0.20,
+        "fluid moment {:.3} N m/m, hydrostatic {:.3} N m/m ({:.1}%)",
+        d.moment,
+        d.hydrostatic_moment,
+        100.0 * mrel
+    );
+}
+
 /// The prescribed x speed is exact after the ramp, the tow line pulls against the drag, and the
 /// free heave stays bounded: the `validate` set-up (12 m tank, coefh 1.75) with a 1 s ramp and
 /// 2 s. The issue's 2% is checked at full resolution by `validate floating-box` (not met: the
