@@ -65,6 +65,12 @@ pub struct Boom {
     /// Heave: "free" or "locked".
     #[serde(default = "d_free")]
     pub heave: String,
+    /// Ballast (kg per metre of boom) at the skirt's tip, a chain's weight: part of the mass
+    /// that floats the boom at its draft (the rest is spread evenly over the outline), so it
+    /// lowers the centre of mass without changing the draft. It matters when the pitch is free:
+    /// without it the booms A-E are unstable in pitch (`check` says so).
+    #[serde(default)]
+    pub ballast: f64,
 }
 
 /// One piece of a custom skirt, traced downward from the float's bottom.
@@ -329,8 +335,54 @@ impl BoomGeometry {
     }
 }
 
-/// Clips a polygon to the half plane z <= level (Sutherland-Hodgman).
-fn clip_below(poly: &[Vector], level: Real) -> Vec<Vector> {
+impl BoomGeometry {
+    /// Centre of mass (m) and moment of inertia about it (kg m^2 per metre) of the boom with
+    /// `ballast` kg/m at the skirt's tip (the end of its centre line) and the rest of its mass
+    /// spread evenly over the outline.
+    pub fn mass_distribution(&self, ballast: Real) -> (Vector, Real) {
+        let (area, centroid, polar) = polygon_properties(&self.outline);
+        let tip = self.centre_line.last().copied().unwrap_or(centroid);
+        let spread = self.mass - ballast;
+        let center = (centroid * spread + tip * ballast) / self.mass;
+        let inertia = spread * polar / area
+            + spread * (centroid - center).length_squared()
+            + ballast * (tip - center).length_squared();
+        (center, inertia)
+    }
+
+    /// The boom's metacentric height in pitch (m; negative: it capsizes when free to pitch):
+    /// GM = z_B + BM - z_G, with B the centroid of the outline under the water line, BM the
+    /// water plane's second moment W^3 / 12 over the area under water, G the centre of mass for
+    /// `ballast` kg/m at the skirt's tip.
+    pub fn pitch_metacentric_height(&self, ballast: Real) -> Real {
+        let below = clip_below(&self.outline, self.waterline);
+        let (area, b, _) = polygon_properties(&below);
+        let w = self.rear_x - self.front_x;
+        let bm = w.powi(3) / 12.0 / area;
+        b.y + bm - self.mass_distribution(ballast).0.y
+    }
+
+    /// The least ballast (kg/m at the skirt's tip) that makes the pitch metacentric height
+    /// positive; None when no ballast up to the whole mass does.
+    pub fn ballast_for_pitch_stability(&self) -> Option<Real> {
+        // GM falls linearly with the centre of mass, which moves linearly with the ballast.
+        let (g0, g1) = (
+            self.pitch_metacentric_height(0.0),
+            self.pitch_metacentric_height(self.mass),
+        );
+        if g0 > 0.0 {
+            Some(0.0)
+        } else if g1 > 0.0 {
+            Some(self.mass * (-g0) / (g1 - g0))
+        } else {
+            None
+        }
+    }
+}
+
+/// Clips a polygon (m) to the half plane z <= `level` (m) (Sutherland-Hodgman): the part of an
+/// outline under a water level.
+pub fn clip_below(poly: &[Vector], level: Real) -> Vec<Vector> {
     let mut out = Vec::new();
     for i in 0..poly.len() {
         let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
@@ -469,7 +521,21 @@ pub fn boom_body(c: &Case) -> Result<Option<(Body, BoomGeometry)>> {
         return Ok(None);
     };
     let g = geometry(b, c.dp, waterline(c, b)?, water_density(c));
-    let (_, centroid, _) = polygon_properties(&g.outline);
+    if b.ballast > g.mass {
+        bail!(
+            "key `boom.ballast`: {} kg/m is more than the boom's whole mass {:.3} kg/m (the mass that floats it at its draft): allowed 0 to {:.3}",
+            b.ballast,
+            g.mass,
+            g.mass
+        );
+    }
+    // Without ballast: the centroid, and the inertia left to the body set-up (the shape's with
+    // the mass spread evenly, the same value).
+    let (center, inertia) = if b.ballast > 0.0 {
+        g.mass_distribution(b.ballast)
+    } else {
+        (polygon_properties(&g.outline).1, 0.0)
+    };
     let body = Body {
         name: BOOM_BODY.into(),
         shape: "polygon".into(),
@@ -480,8 +546,8 @@ pub fn boom_body(c: &Case) -> Result<Option<(Body, BoomGeometry)>> {
         layers: 0,
         density: 0.0,
         mass: g.mass,
-        inertia: 0.0,
-        center: Some([centroid.x, centroid.y]),
+        inertia,
+        center: Some([center.x, center.y]),
         x: DofSpec::Tow {
             speed: -b.speed,
             ramp: b.ramp,
@@ -672,5 +738,28 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Boom A at dp = 0.02 m (skirt 0.04 m thick): by hand, the water under its line is the float's
+    /// 0.3 x 0.15 m and the skirt's 0.04 x 0.75 m, 0.075 m^2, centroid B 0.255 m down; BM =
+    /// 0.3^3 / 12 / 0.075 = 0.03 m; with the mass spread evenly over the 0.12 m^2 outline G is
+    /// 0.13125 m down, so GM = -0.255 + 0.03 + 0.13125 = -0.09375 m: unstable. Ballast at the tip
+    /// (0.9 m down) moves G by (0.9 - 0.13125) m_b / M; the least that makes GM positive follows.
+    #[test]
+    fn pitch_stability_by_hand_and_the_ballast_that_gives_it() {
+        let b = boom("A");
+        let g = geometry(&b, 0.02, 1.0, 1000.0);
+        assert!((g.mass - 75.0).abs() < 1e-9, "mass {}", g.mass);
+        let gm = g.pitch_metacentric_height(0.0);
+        assert!((gm + 0.09375).abs() < 1e-9, "GM {gm}");
+        let need = 75.0 * 0.09375 / (0.9 - 0.13125);
+        let m = g.ballast_for_pitch_stability().unwrap();
+        assert!((m - need).abs() < 1e-9, "ballast {m} against {need}");
+        assert!(g.pitch_metacentric_height(1.01 * m) > 0.0);
+        assert!(g.pitch_metacentric_height(0.99 * m) < 0.0);
+        // The centre of mass moves toward the tip; the inertia about it is the parallel-axis sum.
+        let (c0, i0) = g.mass_distribution(0.0);
+        let (c1, i1) = g.mass_distribution(m);
+        assert!((c0.y - (1.0 - 0.13125)).abs() < 1e-9 && c1.y < c0.y && i1 > i0);
     }
 }

@@ -1628,6 +1628,13 @@ fn validate_boom(c: &Case, b: &crate::boom::Boom, one_of: &OneOf) -> Result<()> 
         "m/s toward the front (-x)",
     )?;
     within("boom.ramp", b.ramp, 0.0, 1e4, "s")?;
+    within(
+        "boom.ballast",
+        b.ballast,
+        0.0,
+        1e9,
+        "kg/m, at most the boom's mass",
+    )?;
     one_of("boom.pitch", &b.pitch, &["locked", "free"])?;
     one_of("boom.heave", &b.heave, &["free", "locked"])?;
     if b.kind == "custom" {

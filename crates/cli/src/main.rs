@@ -433,6 +433,18 @@ fn real_main(cli: Cli) -> Result<()> {
                     b.heave,
                     b.pitch
                 );
+                if b.pitch == "free" {
+                    println!(
+                        "boom pitch: metacentric height GM = {:.3} m with {} kg/m of ballast at the skirt's tip ({})",
+                        g.pitch_metacentric_height(b.ballast),
+                        g4(b.ballast),
+                        if g.pitch_metacentric_height(b.ballast) > 0.0 {
+                            "stable"
+                        } else {
+                            "unstable: it capsizes"
+                        }
+                    );
+                }
                 if c.name == "boom" {
                     println!("the paper's tank at dp = 0.02 m had 126,308 fluid and 2,136 boundary particles (its geometry is not fully given: docs/boom.md)");
                 }
@@ -625,10 +637,12 @@ fn real_main(cli: Cli) -> Result<()> {
                             (
                                 rel <= 0.02,
                                 format!(
-                                    "fixed box: vertical fluid force {:.2} N/m, displaced water's weight {:.2} N/m, off by {:.2}% (tolerance 2%)",
+                                    "fixed box: vertical fluid force {:.2} N/m, displaced water's weight {:.2} N/m, off by {:.2}% (tolerance 2%); moment {:+.3} N m/m (hydrostatic {:+.3})",
                                     d.fz,
                                     d.displaced_weight,
-                                    100.0 * rel
+                                    100.0 * rel,
+                                    d.moment,
+                                    d.hydrostatic_moment
                                 ),
                             )
                         }
