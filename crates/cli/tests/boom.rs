@@ -199,3 +199,43 @@ fn dry_wall_rule_survives_the_paddle_seam() {
     let s = common::run_case(&c, &dir, 2, false);
     assert_eq!(s["status"], "finished", "{}", s["error"]);
 }
+
+/// Free to pitch, a boom without ballast capsizes and one with ballast stays up. Reference:
+/// hydrostatics; with the mass spread evenly over its outline boom C's pitch metacentric height
+/// is negative (-0.10 m here, `check` warns), so any heel grows; 60 kg/m at the skirt's tip
+/// makes it +0.19 m, so the boom heels under the tow but rights itself. boom-short towed at
+/// 0.30 m/s after a 1 s ramp, 2.5 s: without ballast the boom passes 45 degrees at 1.5 s and 74
+/// at 2 s (measured at 4 s: 101 degrees, turned over); with it the heel stays at 9 to 25
+/// degrees. Bounds: over 60 degrees at the end without ballast, under 45 throughout with it,
+/// the sign of GM deciding, not a fitted angle (no reference gives the heel under tow).
+#[test]
+fn free_pitch_capsizes_without_ballast_and_not_with_it() {
+    let angles = |ballast: &str| -> Vec<f64> {
+        let c = common::builtin(
+            "boom-short",
+            &[
+                "boom.pitch=free",
+                &format!("boom.ballast={ballast}"),
+                "boom.ramp=1.0",
+                "time.end=2.5",
+            ],
+        );
+        let dir = common::run_dir(&format!("boom_pitch_{ballast}"));
+        let s = common::run_case(&c, &dir, 1, false);
+        assert_eq!(s["status"], "finished");
+        let bodies = std::fs::read_to_string(dir.join("bodies.csv")).unwrap();
+        col(&bodies, "boom.angle_rad")
+            .iter()
+            .map(|a| a.to_degrees())
+            .collect()
+    };
+    let bare = angles("0");
+    let last = *bare.last().unwrap();
+    assert!(last.abs() > 60.0, "no ballast: {last:.1} degrees at 2.5 s");
+    let held = angles("60");
+    let worst = held.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    assert!(
+        worst < 45.0,
+        "60 kg/m of ballast: heeled {worst:.1} degrees"
+    );
+}
