@@ -86,8 +86,7 @@ fn body_points(b: &Body, dp: Real, face_rows: u32) -> Vec<Vector> {
     let mut out = Vec::new();
     // A polygon's faces need not lie along the lattice: its rows follow the faces, so that every
     // face has particles dp/2, 3 dp/2, ... inside it as a box's have (on a lattice a slanted face
-    // is a staircase, and the fluid's force on it was 7% off at 12 particles across:
-    // docs/validation.md, section 13).
+    // is a staircase; docs/validation.md, section 13, compares the two on a heeled box).
     let lattice_from = if b.shape == "polygon" {
         let rows = if b.layers > 0 { b.layers } else { face_rows };
         out = polygon_rows(&region, dp, rows);
