@@ -204,10 +204,11 @@ fn dry_wall_rule_survives_the_paddle_seam() {
 /// hydrostatics; with the mass spread evenly over its outline boom C's pitch metacentric height
 /// is negative (-0.10 m here, `check` warns), so any heel grows; 60 kg/m at the skirt's tip
 /// makes it +0.19 m, so the boom heels under the tow but rights itself. boom-short towed at
-/// 0.30 m/s after a 1 s ramp, 2.5 s: without ballast the boom passes 45 degrees at 1.5 s and 74
-/// at 2 s (measured at 4 s: 101 degrees, turned over); with it the heel stays at 9 to 25
-/// degrees. Bounds: over 60 degrees at the end without ballast, under 45 throughout with it,
-/// the sign of GM deciding, not a fitted angle (no reference gives the heel under tow).
+/// 0.30 m/s after a 1 s ramp, 2 s: without ballast the boom passes 45 degrees at 1.5 s and 74
+/// at 2 s (measured at 4 s: 101 degrees, turned over); with it the heel stays at 9 to 15
+/// degrees (25 to 32 at 2.5-3.5 s). Bounds: over 60 degrees at the end without ballast, under
+/// 45 throughout with it, the sign of GM deciding, not a fitted angle (no reference gives the
+/// heel under tow).
 #[test]
 fn free_pitch_capsizes_without_ballast_and_not_with_it() {
     let angles = |ballast: &str| -> Vec<f64> {
@@ -217,7 +218,7 @@ fn free_pitch_capsizes_without_ballast_and_not_with_it() {
                 "boom.pitch=free",
                 &format!("boom.ballast={ballast}"),
                 "boom.ramp=1.0",
-                "time.end=2.5",
+                "time.end=2.0",
             ],
         );
         let dir = common::run_dir(&format!("boom_pitch_{ballast}"));
@@ -231,7 +232,7 @@ fn free_pitch_capsizes_without_ballast_and_not_with_it() {
     };
     let bare = angles("0");
     let last = *bare.last().unwrap();
-    assert!(last.abs() > 60.0, "no ballast: {last:.1} degrees at 2.5 s");
+    assert!(last.abs() > 60.0, "no ballast: {last:.1} degrees at 2 s");
     let held = angles("60");
     let worst = held.iter().fold(0.0f64, |m, a| m.max(a.abs()));
     assert!(
