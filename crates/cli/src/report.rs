@@ -58,10 +58,6 @@ impl Table {
 /// The boom's motion and tow load over a time window, from a run's bodies.csv.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoomMotion {
-    /// Start of the window (s).
-    pub from_s: f64,
-    /// End of the window: the last row of bodies.csv (s).
-    pub to_s: f64,
     /// Mean of z - z0 over the window (m; z0 the boom's start, negative: sunk).
     pub heave_mean: f64,
     /// Lowest z - z0 in the window (m).
@@ -72,7 +68,8 @@ pub struct BoomMotion {
     /// The skirt's forward reach (m; docs/boom.md).
     pub forward_reach: f64,
     /// The heave the tow's load on the skirt explains for `tow_force_mean` (m;
-    /// `BoomGeometry::skirt_load_heave`); None for a case without a boom.
+    /// `BoomGeometry::skirt_load_heave`); None for a case without a boom, and for a boom free
+    /// to pitch (the model takes the boom level).
     pub skirt_load_heave: Option<f64>,
 }
 
@@ -102,9 +99,9 @@ pub fn boom_motion(run: &Path, from_s: f64) -> Result<Option<BoomMotion>> {
     let rows: Vec<usize> = (0..ts.len())
         .filter(|&k| ts[k] >= from_s - 1e-9 && z[k].is_finite() && fx[k].is_finite())
         .collect();
-    let (Some(&first), Some(&last)) = (rows.first(), rows.last()) else {
+    if rows.is_empty() {
         return Ok(None);
-    };
+    }
     let n = rows.len() as f64;
     let heave_mean = rows.iter().map(|&k| z[k] - z0).sum::<f64>() / n;
     let heave_lowest = rows
@@ -114,14 +111,13 @@ pub fn boom_motion(run: &Path, from_s: f64) -> Result<Option<BoomMotion>> {
     // The tow line pulls toward -x: the constraint force's x component, sign turned.
     let tow_force_mean = -rows.iter().map(|&k| fx[k]).sum::<f64>() / n;
     let geometry = crate::boom::boom_body(&case)?.map(|(_, g)| g);
+    let pitch_free = case.boom.as_ref().is_some_and(|b| b.pitch == "free");
     Ok(Some(BoomMotion {
-        from_s: ts[first],
-        to_s: ts[last],
         heave_mean,
         heave_lowest,
         tow_force_mean,
         forward_reach: geometry.as_ref().map_or(0.0, |g| g.forward_reach()),
-        skirt_load_heave: geometry.map(|g| {
+        skirt_load_heave: geometry.filter(|_| !pitch_free).map(|g| {
             g.skirt_load_heave(
                 tow_force_mean,
                 crate::boom::water_density(&case),
