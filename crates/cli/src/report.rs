@@ -71,6 +71,11 @@ pub struct BoomMotion {
     /// `BoomGeometry::skirt_load_heave`); None for a case without a boom, and for a boom free
     /// to pitch (the model takes the boom level).
     pub skirt_load_heave: Option<f64>,
+    /// Mean pitch angle over the window (degrees; positive: the skirt's foot swung back, toward
+    /// the rear of the boom, the heel a drag on the skirt gives; 0 for a boom with pitch locked).
+    pub pitch_mean_deg: f64,
+    /// The pitch angle of largest magnitude in the window, with its sign (degrees).
+    pub pitch_largest_deg: f64,
 }
 
 /// The boom's mean and lowest heave and its mean tow force over the rows of RUN/bodies.csv at
@@ -86,10 +91,11 @@ pub fn boom_motion(run: &Path, from_s: f64) -> Result<Option<BoomMotion>> {
         return Ok(None);
     }
     let t = Table::read(&path)?;
-    let (Some(ts), Some(z), Some(fx)) = (
+    let (Some(ts), Some(z), Some(fx), Some(angle)) = (
         t.col("time_s"),
         t.col("boom.z_m"),
         t.col("boom.constraint_fx_N_per_m"),
+        t.col("boom.angle_rad"),
     ) else {
         return Ok(None);
     };
@@ -110,6 +116,16 @@ pub fn boom_motion(run: &Path, from_s: f64) -> Result<Option<BoomMotion>> {
         .fold(f64::INFINITY, f64::min);
     // The tow line pulls toward -x: the constraint force's x component, sign turned.
     let tow_force_mean = -rows.iter().map(|&k| fx[k]).sum::<f64>() / n;
+    // The angle is counter-clockwise with x toward the rear and z up, so a positive angle
+    // swings the skirt's foot (below the centre of mass) toward +x: back (the boom case tows
+    // toward -x, its front).
+    let pitch: Vec<f64> = rows.iter().map(|&k| angle[k].to_degrees()).collect();
+    let pitch_mean_deg = pitch.iter().sum::<f64>() / n;
+    let pitch_largest_deg =
+        pitch
+            .iter()
+            .copied()
+            .fold(0.0f64, |m, a| if a.abs() > m.abs() { a } else { m });
     let geometry = crate::boom::boom_body(&case)?.map(|(_, g)| g);
     let pitch_free = case.boom.as_ref().is_some_and(|b| b.pitch == "free");
     Ok(Some(BoomMotion {
@@ -124,6 +140,8 @@ pub fn boom_motion(run: &Path, from_s: f64) -> Result<Option<BoomMotion>> {
                 -case.physics.gravity[1],
             )
         }),
+        pitch_mean_deg,
+        pitch_largest_deg,
     }))
 }
 
@@ -343,13 +361,21 @@ pub fn report(run: &Path) -> Result<String> {
                 m.heave_lowest,
                 m.tow_force_mean
             );
+            if case.boom.as_ref().is_some_and(|b| b.pitch == "free") {
+                let _ = writeln!(
+                    md,
+                    "- pitch over the second half: mean {:.1} degrees, largest {:.1} (positive: the skirt's foot swung back)",
+                    m.pitch_mean_deg, m.pitch_largest_deg
+                );
+            }
             if let Some(h) = m.skirt_load_heave {
                 let _ = writeln!(
                     md,
-                    "- the tow's load on the skirt (its forward reach {:.3} m; docs/boom.md, \"Heave of a towed boom\") explains a heave of {:.4} m\n",
+                    "- the tow's load on the skirt (its forward reach {:.3} m; docs/boom.md, \"Heave of a towed boom\") explains a heave of {:.4} m",
                     m.forward_reach, h
                 );
             }
+            md.push('\n');
         }
     }
     if figures.is_empty() {

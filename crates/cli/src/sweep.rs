@@ -426,6 +426,7 @@ enum Metric {
     Failure,
     TowForce,
     Heave,
+    Pitch,
 }
 
 /// Writes results.csv and table.md; returns table.md's text.
@@ -444,7 +445,7 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
         .map(|(c, case)| outcome(&out.join(c.label()), case))
         .collect();
     let mut csv = String::from(
-        "run,boom,oil,speed_m_s,waves,dp_m,status,time_s,retention_length_m,retention_length_late_mean_m,escaped_fraction,failure_step,failure_time_s,failure_mode,reference_retention_length_m,retention_difference_rel,reference_failure_step,failure_step_difference,heave_mean_m,heave_lowest_m,tow_force_mean_N_per_m,skirt_load_heave_m,oil_volume_m2_per_m,reference_volume_scaled_m,retention_difference_volume_scaled_rel\n",
+        "run,boom,oil,speed_m_s,waves,dp_m,status,time_s,retention_length_m,retention_length_late_mean_m,escaped_fraction,failure_step,failure_time_s,failure_mode,reference_retention_length_m,retention_difference_rel,reference_failure_step,failure_step_difference,heave_mean_m,heave_lowest_m,tow_force_mean_N_per_m,skirt_load_heave_m,oil_volume_m2_per_m,reference_volume_scaled_m,retention_difference_volume_scaled_rel,pitch_mean_deg,pitch_largest_deg\n",
     );
     for ((c, o), case) in all.iter().zip(&outcomes).zip(cases) {
         let r = find_ref(c);
@@ -465,7 +466,7 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
         };
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{},{:.3},{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{:.3},{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{}",
             c.label(),
             c.boom,
             c.oil,
@@ -491,6 +492,8 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
             opt(o.oil_volume, 5),
             opt(scaled, 3),
             dscaled,
+            opt(o.motion.map(|m| m.pitch_mean_deg), 1),
+            opt(o.motion.map(|m| m.pitch_largest_deg), 1),
         );
     }
     crate::output::write_atomic(&out.join("results.csv"), csv.as_bytes())?;
@@ -538,6 +541,15 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
                     Metric::Heave,
                 ),
             ]);
+            if cases
+                .iter()
+                .any(|c| c.boom.as_ref().is_some_and(|b| b.pitch == "free"))
+            {
+                tables.push((
+                    "Boom pitch over the same window, mean / largest (degrees; positive: the skirt's foot swung back)",
+                    Metric::Pitch,
+                ));
+            }
             for (what, row_of) in tables {
                 let _ = writeln!(md, "{what}:\n");
                 let _ = writeln!(
@@ -575,6 +587,9 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
                                 Metric::Heave => o.motion.map_or(String::new(), |m| {
                                     format!("{:.3} / {:.3}", m.heave_mean, m.heave_lowest)
                                 }),
+                                Metric::Pitch => o.motion.map_or(String::new(), |m| {
+                                    format!("{:.1} / {:.1}", m.pitch_mean_deg, m.pitch_largest_deg)
+                                }),
                             }
                         };
                         let theirs = match row_of {
@@ -588,7 +603,7 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
                             Metric::Failure => {
                                 r.and_then(|r| r.failure_step).map(|x| x.to_string())
                             }
-                            Metric::TowForce | Metric::Heave => None,
+                            Metric::TowForce | Metric::Heave | Metric::Pitch => None,
                         };
                         let _ = write!(
                             row,

@@ -213,34 +213,55 @@ fn dry_wall_rule_survives_the_paddle_seam() {
 /// degrees (25 to 32 at 2.5-3.5 s). Bounds: over 60 degrees at the end without ballast, under
 /// 45 throughout with it, the sign of GM deciding, not a fitted angle (no reference gives the
 /// heel under tow).
+///
+/// The tow point: pulled at the float (`boom.tow_point = "float"`, above the ballasted centre
+/// of mass) the tow line's force toward the front adds a moment that swings the skirt's foot
+/// back (statics: r x F with r up and F toward -x is counter-clockwise, a positive angle), so
+/// the boom heels further back than when pulled at its centre of mass, and back, not forward.
+/// Bound: the sign of that difference over the last second, not its size.
 #[test]
 fn free_pitch_capsizes_without_ballast_and_not_with_it() {
-    let angles = |ballast: &str| -> Vec<f64> {
+    let angles = |ballast: &str, tow_point: &str| -> Vec<(f64, f64)> {
         let c = common::builtin(
             "boom-short",
             &[
                 "boom.pitch=free",
                 &format!("boom.ballast={ballast}"),
+                &format!("boom.tow_point={tow_point}"),
                 "boom.ramp=1.0",
                 "time.end=2.0",
             ],
         );
-        let dir = common::run_dir(&format!("boom_pitch_{ballast}"));
+        let dir = common::run_dir(&format!("boom_pitch_{ballast}_{tow_point}"));
         let s = common::run_case(&c, &dir, 1, false);
         assert_eq!(s["status"], "finished");
         let bodies = std::fs::read_to_string(dir.join("bodies.csv")).unwrap();
-        col(&bodies, "boom.angle_rad")
-            .iter()
-            .map(|a| a.to_degrees())
+        col(&bodies, "time_s")
+            .into_iter()
+            .zip(
+                col(&bodies, "boom.angle_rad")
+                    .iter()
+                    .map(|a| a.to_degrees()),
+            )
             .collect()
     };
-    let bare = angles("0");
-    let last = *bare.last().unwrap();
+    let bare = angles("0", "mass");
+    let last = bare.last().unwrap().1;
     assert!(last.abs() > 60.0, "no ballast: {last:.1} degrees at 2 s");
-    let held = angles("60");
-    let worst = held.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+    let held = angles("60", "mass");
+    let worst = held.iter().fold(0.0f64, |m, a| m.max(a.1.abs()));
     assert!(
         worst < 45.0,
         "60 kg/m of ballast: heeled {worst:.1} degrees"
+    );
+    let late_mean = |a: &[(f64, f64)]| {
+        let late: Vec<f64> = a.iter().filter(|r| r.0 >= 1.0).map(|r| r.1).collect();
+        late.iter().sum::<f64>() / late.len() as f64
+    };
+    let at_float = angles("60", "float");
+    let (m_mass, m_float) = (late_mean(&held), late_mean(&at_float));
+    assert!(
+        m_float > 0.0 && m_float > m_mass,
+        "towed at the float: mean heel {m_float:.1} degrees over the last second, at the centre of mass {m_mass:.1}"
     );
 }

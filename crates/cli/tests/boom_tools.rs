@@ -134,10 +134,22 @@ fn sweep_runs_the_matrix_once_and_tabulates_it() {
         "{c}"
     );
     assert!((num(c, 24) - (ours / num(c, 23) - 1.0)).abs() < 2e-3, "{c}");
+    // Pitch is locked by default: mean and largest pitch 0, and no pitch table in table.md.
+    assert!(
+        csv.lines()
+            .next()
+            .unwrap()
+            .ends_with(",pitch_mean_deg,pitch_largest_deg"),
+        "{csv}"
+    );
+    for r in [a, c] {
+        assert!(num(r, 25) == 0.0 && num(r, 26) == 0.0, "{r}");
+    }
     let md = std::fs::read_to_string(dir.join("sw/table.md")).unwrap();
     assert!(
         md.contains("Tow force from the end of the tow ramp")
             && md.contains("carried to the oil our particles hold")
+            && !md.contains("Boom pitch")
             // A and C's 0.2 s runs differ by far less than dp: the claim is left open.
             && md.contains("every improved skirt > A (heavy-oil, 0.30 m/s): A 0.954 m vs C 0.954: not resolved"),
         "{md}"
