@@ -212,6 +212,14 @@ fn g4(x: f64) -> String {
     }
 }
 
+/// The towed box's speed check, as `validate floating-box` and `validate towed-box` print it.
+fn towed_speed_line(k: &boomsph::validate_bodies::Towed) -> String {
+    format!(
+        "towed box at {} m/s: speed after the ramp off by at most {:.1e} m/s",
+        k.speed, k.speed_error
+    )
+}
+
 fn main() {
     let cli = Cli::parse();
     if let Err(e) = real_main(cli) {
@@ -444,36 +452,35 @@ fn real_main(cli: Cli) -> Result<()> {
                             "unstable: it capsizes"
                         }
                     );
-                    let (mass_centre, tow) = cfg
+                    if let Some(d) = cfg
                         .bodies
                         .iter()
                         .find(|d| d.name == boomsph::boom::BOOM_BODY)
-                        .map_or(
-                            (g.mass_distribution(b.ballast).0, sph::math::Vector::ZERO),
-                            |d| (d.center0, d.tow_point),
+                    {
+                        let tow = d.tow_point;
+                        println!(
+                            "boom tow line: at the {} (boom.tow_point = \"{}\"){}; the centre of mass at ({}, {}) m",
+                            match b.tow_point.as_str() {
+                                "float" => "float's centre",
+                                "foot" => "skirt's tip",
+                                _ => "centre of mass",
+                            },
+                            b.tow_point,
+                            if tow == sph::math::Vector::ZERO {
+                                String::new()
+                            } else {
+                                format!(
+                                    ", {} m {} and {} m {} the centre of mass",
+                                    g4(tow.x.abs()),
+                                    if tow.x < 0.0 { "ahead (-x)" } else { "behind (+x)" },
+                                    g4(tow.y.abs()),
+                                    if tow.y < 0.0 { "below" } else { "above" }
+                                )
+                            },
+                            g4(d.center0.x),
+                            g4(d.center0.y)
                         );
-                    println!(
-                        "boom tow line: at the {} (boom.tow_point = \"{}\"){}; the centre of mass at ({}, {}) m",
-                        match b.tow_point.as_str() {
-                            "float" => "float's centre",
-                            "foot" => "skirt's tip",
-                            _ => "centre of mass",
-                        },
-                        b.tow_point,
-                        if tow == sph::math::Vector::ZERO {
-                            String::new()
-                        } else {
-                            format!(
-                                ", {} m {} and {} m {} the centre of mass",
-                                g4(tow.x.abs()),
-                                if tow.x < 0.0 { "ahead (-x)" } else { "behind (+x)" },
-                                g4(tow.y.abs()),
-                                if tow.y < 0.0 { "below" } else { "above" }
-                            )
-                        },
-                        g4(mass_centre.x),
-                        g4(mass_centre.y)
-                    );
+                    }
                 }
                 if c.name == "boom" {
                     println!("the paper's tank at dp = 0.02 m had 126,308 fluid and 2,136 boundary particles (its geometry is not fully given: docs/boom.md)");
@@ -682,9 +689,8 @@ fn real_main(cli: Cli) -> Result<()> {
                             (
                                 k.speed_error <= 1e-12 && rel <= 0.02,
                                 format!(
-                                    "towed box at {} m/s: speed after the ramp off by at most {:.1e} m/s; heave within {:.2}% of the draft {:.4} m (tolerance 2%), mean heave {:+.2} mm over the last second{}; tow force {:.3} N/m; figure {}",
-                                    k.speed,
-                                    k.speed_error,
+                                    "{}; heave within {:.2}% of the draft {:.4} m (tolerance 2%), mean heave {:+.2} mm over the last second{}; tow force {:.3} N/m; figure {}",
+                                    towed_speed_line(&k),
                                     100.0 * rel,
                                     k.draft_expected,
                                     1e3 * k.sinkage,
@@ -732,9 +738,8 @@ fn real_main(cli: Cli) -> Result<()> {
                 let rel = k.heave / k.draft_expected;
                 let ok = k.speed_error <= 1e-12 && rel <= 0.02;
                 println!(
-                    "towed box at {} m/s: speed after the ramp off by at most {:.1e} m/s; heave from the Archimedes draft {:.4} m: at most {:.2}% (tolerance 2%){}",
-                    k.speed,
-                    k.speed_error,
+                    "{}; heave from the Archimedes draft {:.4} m: at most {:.2}% (tolerance 2%){}",
+                    towed_speed_line(k),
                     k.draft_expected,
                     100.0 * rel,
                     if ok { "" } else { "  FAIL" }

@@ -68,6 +68,13 @@ pub struct Reference {
     pub failure_step: Option<u64>,
 }
 
+impl Reference {
+    /// Whether this reference is for runs with `oil` towed at `speed` (m/s) with `waves`.
+    fn is_for(&self, oil: &str, speed: f64, waves: bool) -> bool {
+        self.oil == oil && (self.speed - speed).abs() < 1e-9 && self.waves == waves
+    }
+}
+
 fn d_case() -> String {
     "boom".into()
 }
@@ -432,12 +439,9 @@ enum Metric {
 /// Writes results.csv and table.md; returns table.md's text.
 fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<String> {
     let find_ref = |c: &Cell| {
-        s.reference.iter().find(|r| {
-            r.boom == c.boom
-                && r.oil == c.oil
-                && (r.speed - c.speed).abs() < 1e-9
-                && r.waves == c.waves
-        })
+        s.reference
+            .iter()
+            .find(|r| r.boom == c.boom && r.is_for(&c.oil, c.speed, c.waves))
     };
     let outcomes: Vec<Outcome> = all
         .iter()
@@ -735,7 +739,7 @@ fn failure_order(
     let mut runs: Vec<(&str, u64, Option<u64>)> = s
         .reference
         .iter()
-        .filter(|r| r.oil == oil && (r.speed - speed).abs() < 1e-9 && r.waves == waves)
+        .filter(|r| r.is_for(oil, speed, waves))
         .filter_map(|r| Some((r.boom.as_str(), r.failure_step?, step_of(&r.boom)?)))
         .collect();
     if runs.len() < 2 {
