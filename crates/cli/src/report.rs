@@ -349,6 +349,27 @@ pub fn report(run: &Path) -> Result<String> {
             )?;
             figures.push(("Tow force".into(), "tow_force.png".into()));
         }
+        // A boom free to pitch: its angle, positive with the skirt's foot swung back.
+        if case.boom.as_ref().is_some_and(|b| b.pitch == "free") {
+            if let Some(s) = t.series(
+                "time_s",
+                "boom.angle_rad",
+                "pitch",
+                2,
+                180.0 / std::f64::consts::PI,
+                0.0,
+            ) {
+                line_plot(
+                    &dir.join("pitch.png"),
+                    "Boom pitch (positive: the skirt's foot swung back)",
+                    "time (s)",
+                    "pitch (degrees)",
+                    &[s],
+                    true,
+                )?;
+                figures.push(("Pitch".into(), "pitch.png".into()));
+            }
+        }
         if let Some(m) = boom_motion(
             run,
             0.5 * summary["time_physical_s"].as_f64().unwrap_or(0.0),

@@ -221,7 +221,7 @@ fn dry_wall_rule_survives_the_paddle_seam() {
 /// Bound: the sign of that difference over the last second, not its size.
 #[test]
 fn free_pitch_capsizes_without_ballast_and_not_with_it() {
-    let angles = |ballast: &str, tow_point: &str| -> Vec<(f64, f64)> {
+    let angles = |ballast: &str, tow_point: &str| -> (Vec<(f64, f64)>, std::path::PathBuf) {
         let c = common::builtin(
             "boom-short",
             &[
@@ -236,19 +236,20 @@ fn free_pitch_capsizes_without_ballast_and_not_with_it() {
         let s = common::run_case(&c, &dir, 1, false);
         assert_eq!(s["status"], "finished");
         let bodies = std::fs::read_to_string(dir.join("bodies.csv")).unwrap();
-        col(&bodies, "time_s")
+        let a = col(&bodies, "time_s")
             .into_iter()
             .zip(
                 col(&bodies, "boom.angle_rad")
                     .iter()
                     .map(|a| a.to_degrees()),
             )
-            .collect()
+            .collect();
+        (a, dir)
     };
-    let bare = angles("0", "mass");
+    let (bare, _) = angles("0", "mass");
     let last = bare.last().unwrap().1;
     assert!(last.abs() > 60.0, "no ballast: {last:.1} degrees at 2 s");
-    let held = angles("60", "mass");
+    let (held, _) = angles("60", "mass");
     let worst = held.iter().fold(0.0f64, |m, a| m.max(a.1.abs()));
     assert!(
         worst < 45.0,
@@ -258,10 +259,16 @@ fn free_pitch_capsizes_without_ballast_and_not_with_it() {
         let late: Vec<f64> = a.iter().filter(|r| r.0 >= 1.0).map(|r| r.1).collect();
         late.iter().sum::<f64>() / late.len() as f64
     };
-    let at_float = angles("60", "float");
+    let (at_float, dir) = angles("60", "float");
     let (m_mass, m_float) = (late_mean(&held), late_mean(&at_float));
     assert!(
         m_float > 0.0 && m_float > m_mass,
         "towed at the float: mean heel {m_float:.1} degrees over the last second, at the centre of mass {m_mass:.1}"
+    );
+    // `report` on a boom free to pitch plots the pitch and gives its mean over the second half.
+    let md = boomsph::report::report(&dir).unwrap();
+    assert!(
+        dir.join("report/pitch.png").exists() && md.contains("- pitch over the second half: mean"),
+        "{md}"
     );
 }
