@@ -350,7 +350,8 @@ pub fn report(run: &Path) -> Result<String> {
             figures.push(("Tow force".into(), "tow_force.png".into()));
         }
         // A boom free to pitch: its angle, positive with the skirt's foot swung back.
-        if case.boom.as_ref().is_some_and(|b| b.pitch == "free") {
+        let pitch_free = case.boom.as_ref().is_some_and(|b| b.pitch == "free");
+        if pitch_free {
             if let Some(s) = t.series(
                 "time_s",
                 "boom.angle_rad",
@@ -382,7 +383,7 @@ pub fn report(run: &Path) -> Result<String> {
                 m.heave_lowest,
                 m.tow_force_mean
             );
-            if case.boom.as_ref().is_some_and(|b| b.pitch == "free") {
+            if pitch_free {
                 let _ = writeln!(
                     md,
                     "- pitch over the second half: mean {:.1} degrees, largest {:.1} (positive: the skirt's foot swung back)",
