@@ -203,6 +203,11 @@ impl Boom {
         s
     }
 
+    /// Whether the boom is free to pitch (`pitch = "free"`; locked otherwise).
+    pub fn pitch_free(&self) -> bool {
+        self.pitch == "free"
+    }
+
     /// Effective draft (m).
     pub fn draft(&self) -> f64 {
         self.draft.unwrap_or(0.5 * self.float_height)
@@ -566,7 +571,7 @@ pub fn boom_body(c: &Case) -> Result<Option<(Body, BoomGeometry)>> {
         } else {
             DofSpec::Free
         },
-        rotation: if b.pitch == "free" {
+        rotation: if b.pitch_free() {
             DofSpec::Free
         } else {
             DofSpec::Locked

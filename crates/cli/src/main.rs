@@ -441,7 +441,7 @@ fn real_main(cli: Cli) -> Result<()> {
                     b.heave,
                     b.pitch
                 );
-                if b.pitch == "free" {
+                if b.pitch_free() {
                     println!(
                         "boom pitch: metacentric height GM = {:.3} m with {} kg/m of ballast at the skirt's tip ({})",
                         g.pitch_metacentric_height(b.ballast),

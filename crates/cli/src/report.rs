@@ -127,7 +127,7 @@ pub fn boom_motion(run: &Path, from_s: f64) -> Result<Option<BoomMotion>> {
             .copied()
             .fold(0.0f64, |m, a| if a.abs() > m.abs() { a } else { m });
     let geometry = crate::boom::boom_body(&case)?.map(|(_, g)| g);
-    let pitch_free = case.boom.as_ref().is_some_and(|b| b.pitch == "free");
+    let pitch_free = case.boom.as_ref().is_some_and(|b| b.pitch_free());
     Ok(Some(BoomMotion {
         heave_mean,
         heave_lowest,
@@ -350,7 +350,7 @@ pub fn report(run: &Path) -> Result<String> {
             figures.push(("Tow force".into(), "tow_force.png".into()));
         }
         // A boom free to pitch: its angle, positive with the skirt's foot swung back.
-        let pitch_free = case.boom.as_ref().is_some_and(|b| b.pitch == "free");
+        let pitch_free = case.boom.as_ref().is_some_and(|b| b.pitch_free());
         if pitch_free {
             if let Some(s) = t.series(
                 "time_s",

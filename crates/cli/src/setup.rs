@@ -636,7 +636,7 @@ pub fn build(c: &Case) -> Result<Setup> {
         // estimate: the mass, doubled by the water moving with it (boom-short: 2 s measured,
         // 1.8 s by this), over the stiffness rho g W.
         let b = c.boom.as_ref().expect("boom");
-        if b.pitch == "free" {
+        if b.pitch_free() {
             let gm = g.pitch_metacentric_height(b.ballast);
             if gm <= 0.0 {
                 warnings.push(format!(

@@ -547,7 +547,7 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
             ]);
             if cases
                 .iter()
-                .any(|c| c.boom.as_ref().is_some_and(|b| b.pitch == "free"))
+                .any(|c| c.boom.as_ref().is_some_and(|b| b.pitch_free()))
             {
                 tables.push((
                     "Boom pitch over the same window, mean / largest (degrees; positive: the skirt's foot swung back)",
