@@ -635,13 +635,34 @@ fn verdict(pairs: &[(f64, f64)], dp: f64) -> String {
     } else if pairs.iter().all(|&(l, s)| l > s + dp) {
         "holds".into()
     } else {
-        format!("not resolved (a difference under one particle spacing, dp = {dp} m)")
+        format!("not resolved (within dp = {dp} m)")
+    }
+}
+
+/// The same claim judged on the late means (`retention_length_late_mean_m`, the mean over the
+/// last 10% of each run), appended to the claim's line: a retention length that swings with the
+/// waves can decide a claim at its last output step and leave it open over the run's end.
+/// Empty when a run lacks a late mean.
+fn late_verdict(pairs: Option<Vec<(f64, f64)>>, dp: f64) -> String {
+    match pairs {
+        Some(p) if !p.is_empty() => {
+            let values: Vec<String> = p.iter().map(|(l, _)| format!("{l:.3}")).collect();
+            let shorter = p[0].1;
+            let first = if p.len() == 1 {
+                format!("{} vs {shorter:.3} m", values[0])
+            } else {
+                format!("{shorter:.3} m vs {}", values.join(", "))
+            };
+            format!("; late means {first}: {}", verdict(&p, dp))
+        }
+        _ => String::new(),
     }
 }
 
 /// The paper's claims, checked on the runs that exist: retention C > B, B > D, C > E, every
 /// improved skirt > A, light oil > heavy oil (`verdict`: differences under dp are not
-/// resolved); and the reference's failure order (`failure_order`).
+/// resolved), at the end of the runs and by their late means (`late_verdict`); and the
+/// reference's failure order (`failure_order`).
 fn claims(s: &Sweep, all: &[Cell], outcomes: &[Outcome], cases: &[Case]) -> String {
     let get = |boom: &str, oil: &str, speed: f64, waves: bool| {
         all.iter()
@@ -666,6 +687,7 @@ fn claims(s: &Sweep, all: &[Cell], outcomes: &[Outcome], cases: &[Case]) -> Stri
                     continue;
                 }
                 let rl = |b: &str| get(b, oil, speed, waves).and_then(|(o, _)| o.retention);
+                let late = |b: &str| get(b, oil, speed, waves).and_then(|(o, _)| o.retention_late);
                 let dp = |b: &str| get(b, oil, speed, waves).map_or(0.0, |(_, dp)| dp);
                 let at = format!(
                     "{oil}, {speed:.2} m/s{}",
@@ -673,43 +695,62 @@ fn claims(s: &Sweep, all: &[Cell], outcomes: &[Outcome], cases: &[Case]) -> Stri
                 );
                 for (a, b) in [("C", "B"), ("B", "D"), ("C", "E")] {
                     if let (Some(x), Some(y)) = (rl(a), rl(b)) {
+                        let spacing = dp(a).max(dp(b));
                         lines.push(format!(
-                            "- {a} > {b} ({at}): {x:.3} vs {y:.3} m: {}",
-                            verdict(&[(x, y)], dp(a).max(dp(b)))
+                            "- {a} > {b} ({at}): at the end {x:.3} vs {y:.3} m: {}{}",
+                            verdict(&[(x, y)], spacing),
+                            late_verdict(late(a).zip(late(b)).map(|p| vec![p]), spacing)
                         ));
                     }
                 }
                 if let Some(x) = rl("A") {
-                    let better: Vec<String> = ["B", "C", "D", "E"]
+                    let improved = ["B", "C", "D", "E"];
+                    let better: Vec<String> = improved
                         .iter()
                         .filter_map(|b| rl(b).map(|y| (b, y)))
                         .map(|(b, y)| format!("{b} {y:.3}"))
                         .collect();
-                    let pairs: Vec<(f64, f64)> = ["B", "C", "D", "E"]
+                    let pairs: Vec<(f64, f64)> = improved
                         .iter()
                         .filter_map(|b| rl(b))
                         .map(|y| (y, x))
                         .collect();
+                    // The late means where every run that has an end value has one.
+                    let late_pairs: Option<Vec<(f64, f64)>> = late("A").and_then(|xa| {
+                        improved
+                            .iter()
+                            .filter(|b| rl(b).is_some())
+                            .map(|b| late(b).map(|y| (y, xa)))
+                            .collect()
+                    });
                     let spacing = ["A", "B", "C", "D", "E"]
                         .iter()
                         .map(|b| dp(b))
                         .fold(0.0, f64::max);
                     if !better.is_empty() {
                         lines.push(format!(
-                            "- every improved skirt > A ({at}): A {x:.3} m vs {}: {}",
+                            "- every improved skirt > A ({at}): at the end A {x:.3} m vs {}: {}{}",
                             better.join(", "),
-                            verdict(&pairs, spacing)
+                            verdict(&pairs, spacing),
+                            late_verdict(late_pairs, spacing)
                         ));
                     }
                 }
             }
             for b in s.booms.iter().filter(|_| on_retention) {
                 let rl = |oil: &str| get(b, oil, speed, waves).and_then(|(o, _)| o.retention);
+                let late =
+                    |oil: &str| get(b, oil, speed, waves).and_then(|(o, _)| o.retention_late);
                 let dp = |oil: &str| get(b, oil, speed, waves).map_or(0.0, |(_, dp)| dp);
                 if let (Some(l), Some(h)) = (rl("light-oil"), rl("heavy-oil")) {
+                    let spacing = dp("light-oil").max(dp("heavy-oil"));
                     lines.push(format!(
-                        "- light > heavy oil ({b}, {speed:.2} m/s): {l:.3} vs {h:.3} m: {}",
-                        verdict(&[(l, h)], dp("light-oil").max(dp("heavy-oil")))
+                        "- light > heavy oil ({b}, {speed:.2} m/s): at the end {l:.3} vs {h:.3} m: {}{}",
+                        verdict(&[(l, h)], spacing),
+                        late_verdict(
+                            late("light-oil").zip(late("heavy-oil")).map(|p| vec![p]),
+                            spacing
+                        )
                     ));
                 }
             }
@@ -718,8 +759,17 @@ fn claims(s: &Sweep, all: &[Cell], outcomes: &[Outcome], cases: &[Case]) -> Stri
     if lines.is_empty() {
         return String::new();
     }
+    let intro = if on_retention {
+        "A retention length is read off particle positions: a claim holds or does not hold only \
+         where the two lengths differ by more than one particle spacing (dp), and is not resolved \
+         otherwise. Each claim is judged on the lengths at the end of the runs and again on their \
+         late means (the mean over the last 10% of each run), which a length swinging with the \
+         waves moves less.\n\n"
+    } else {
+        ""
+    };
     format!(
-        "## The paper's claims on these runs\n\n{}\n",
+        "## The paper's claims on these runs\n\n{intro}{}\n",
         lines.join("\n")
     )
 }
@@ -823,6 +873,20 @@ mod tests {
         // Every improved skirt: one clearly shorter fails the claim, one within dp leaves it open.
         assert_eq!(verdict(&[(0.9, 0.7), (0.6, 0.7)], 0.04), "does not hold");
         assert!(verdict(&[(0.9, 0.7), (0.72, 0.7)], 0.04).starts_with("not resolved"));
+    }
+
+    /// The late means are judged as the end values are, and said beside them.
+    #[test]
+    fn late_means_are_judged_beside_the_end() {
+        assert_eq!(late_verdict(None, 0.04), "");
+        assert_eq!(late_verdict(Some(vec![]), 0.04), "");
+        let one = late_verdict(Some(vec![(1.673, 1.685)]), 0.04);
+        assert!(
+            one.contains("; late means 1.673 vs 1.685 m: not resolved"),
+            "{one}"
+        );
+        let all = late_verdict(Some(vec![(0.9, 0.7), (0.8, 0.7)]), 0.04);
+        assert!(all.ends_with("0.700 m vs 0.900, 0.800: holds"), "{all}");
     }
 
     /// The built-in sweeps read, and their matrices have the paper's size.

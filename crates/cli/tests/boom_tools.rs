@@ -151,7 +151,9 @@ fn sweep_runs_the_matrix_once_and_tabulates_it() {
             && md.contains("carried to the oil our particles hold")
             && !md.contains("Boom pitch")
             // A and C's 0.2 s runs differ by far less than dp: the claim is left open.
-            && md.contains("every improved skirt > A (heavy-oil, 0.30 m/s): A 0.954 m vs C 0.954: not resolved"),
+            && md.contains("every improved skirt > A (heavy-oil, 0.30 m/s): at the end A 0.954 m vs C 0.954: not resolved")
+            // and judged again by the late means, on the same line.
+            && md.contains("not resolved (within dp = 0.05 m); late means "),
         "{md}"
     );
     // Again: nothing is run a second time.
