@@ -992,6 +992,39 @@ comparing what the run wrote before it stopped"
                     if pass { "pass" } else { "FAIL" },
                     out.join("dam_break_front.png").display()
                 );
+                // In a tank longer than 4a: what a release delay can and cannot explain, for the
+                // front gauge and for the front of the connected water body.
+                let gauge = boomsph::validate::dam_break_gauge_front(&out)?;
+                if boomsph::validate::late_front_speed(&gauge.0, &gauge.1, &data)?.is_some() {
+                    let body = boomsph::validate::dam_break_body_front(&out)?;
+                    for (what, (tt, zz)) in [
+                        ("front gauge (any fluid particle)", gauge),
+                        ("water body's front (connected particles)", body),
+                    ] {
+                        let Some(v) = boomsph::validate::late_front_speed(&tt, &zz, &data)? else {
+                            continue;
+                        };
+                        println!(
+                            "{what}: late speed over Martin & Moyce's {} points from T = {:.3} to {:.3}: ours {:.3}, theirs {:.3} z/a per unit T ({:+.1}%), Ritter's frictionless limit {:.1}",
+                            v.points,
+                            v.t_from,
+                            v.t_to,
+                            v.simulated,
+                            v.reference,
+                            100.0 * (v.simulated / v.reference - 1.0),
+                            boomsph::validate::RITTER_FRONT_SPEED
+                        );
+                        if let Some((dt, w)) =
+                            boomsph::validate::best_release_shift(&tt, &zz, &data)?
+                        {
+                            println!(
+                                "  with our clock delayed by the one release delay that fits Martin & Moyce best, Delta T = {dt:.3}, the largest difference left is {:.1}% (a fitted delay)",
+                                100.0 * w
+                            );
+                        }
+                    }
+                    println!("  (the late speeds and the fitted delay are reported, not judged)");
+                }
                 if let Some(r) = boomsph::validate::impact(&out)? {
                     let ok = r.max_oscillation <= 0.2 * r.peak;
                     pass &= ok;

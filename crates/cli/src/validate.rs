@@ -120,9 +120,9 @@ pub fn dam_break_column(case: &Case) -> Result<(f64, f64)> {
     }
 }
 
-/// Compares a dam-break run's surge front with both experiments for T in [t_lo, t_hi]; writes
-/// `dam_break_front.csv` and `dam_break_front.png` into the run folder.
-pub fn dam_break(run: &Path, data: &Path, t_lo: f64, t_hi: f64) -> Result<Vec<FrontPoint>> {
+/// A dam-break run's surge front in the references' units: the column width a (m), T = t
+/// sqrt(2 g / a) at each gauge output and the front's distance from the left wall over a.
+fn front_series(run: &Path) -> Result<(Case, f64, Vec<f64>, Vec<f64>)> {
     let case = crate::case::load_run_case(run)?;
     let (a, x_wall) = dam_break_column(&case)?;
     let g = (case.physics.gravity[0].powi(2) + case.physics.gravity[1].powi(2)).sqrt();
@@ -140,6 +140,22 @@ pub fn dam_break(run: &Path, data: &Path, t_lo: f64, t_hi: f64) -> Result<Vec<Fr
     let scale = (2.0 * g / a).sqrt();
     let tt: Vec<f64> = t.iter().map(|t| t * scale).collect();
     let zz: Vec<f64> = z.iter().map(|z| (z - x_wall) / a).collect();
+    Ok((case, a, tt, zz))
+}
+
+/// A reference file's (T, z/a) rows.
+fn reference_rows(path: &Path) -> Result<Vec<(f64, f64)>> {
+    Ok(Table::read(path)?
+        .rows
+        .iter()
+        .map(|r| (r[0], r[1]))
+        .collect())
+}
+
+/// Compares a dam-break run's surge front with both experiments for T in [t_lo, t_hi]; writes
+/// `dam_break_front.csv` and `dam_break_front.png` into the run folder.
+pub fn dam_break(run: &Path, data: &Path, t_lo: f64, t_hi: f64) -> Result<Vec<FrontPoint>> {
+    let (case, a, tt, zz) = front_series(run)?;
     let mut pts = Vec::new();
     let mut series = vec![Series {
         label: format!("boomsph, dp = a/{:.0}", a / case.dp),
@@ -155,11 +171,8 @@ pub fn dam_break(run: &Path, data: &Path, t_lo: f64, t_hi: f64) -> Result<Vec<Fr
             2,
         ),
     ] {
-        let r = Table::read(&data.join(file))?;
-        let (rt, rz) = (
-            &r.rows.iter().map(|x| x[0]).collect::<Vec<_>>(),
-            &r.rows.iter().map(|x| x[1]).collect::<Vec<_>>(),
-        );
+        let r = reference_rows(&data.join(file))?;
+        let (rt, rz): (Vec<f64>, Vec<f64>) = r.into_iter().unzip();
         // Plot the experiments over the simulated span only (the tank ends at z/a = 4).
         let t_end = tt.last().copied().unwrap_or(0.0) + 0.5;
         series.push(Series {
@@ -209,6 +222,138 @@ pub fn dam_break(run: &Path, data: &Path, t_lo: f64, t_hi: f64) -> Result<Vec<Fr
         false,
     )?;
     Ok(pts)
+}
+
+/// The front of the water body, frame by frame: (T = t sqrt(2 g / a), z/a) from the run's
+/// particle files, z the largest x + dp/2 over the largest connected group of fluid particles
+/// (particles closer than 2 dp joined, as the oil's bodies are), less the left wall's x. Unlike
+/// the front gauge (every fluid particle counts) it leaves out single particles and drops thrown
+/// or skidding ahead of the tip, which a free-slip floor lets run on.
+pub fn dam_break_body_front(run: &Path) -> Result<(Vec<f64>, Vec<f64>)> {
+    let (case, a, _, _) = front_series(run)?;
+    let (_, x_wall) = dam_break_column(&case)?;
+    let g = (case.physics.gravity[0].powi(2) + case.physics.gravity[1].powi(2)).sqrt();
+    let scale = (2.0 * g / a).sqrt();
+    let mut out = Vec::new();
+    for (t, path) in crate::output::run_frames(run)? {
+        let f = crate::output::read_vtp(&path)?;
+        let pos: Vec<Vector> = f
+            .pos
+            .iter()
+            .zip(&f.kind)
+            .filter(|(_, &k)| k == 0)
+            .map(|(p, _)| Vector::new(p[0] as f64, p[1] as f64))
+            .collect();
+        if pos.is_empty() {
+            continue;
+        }
+        let labels = sph::containment::clusters(&pos, 2.0 * case.dp);
+        let groups = labels.iter().map(|&l| l as usize + 1).max().unwrap_or(0);
+        let mut count = vec![0usize; groups];
+        for &l in &labels {
+            count[l as usize] += 1;
+        }
+        let main = (0..groups).max_by_key(|&k| count[k]).unwrap_or(0) as u32;
+        let x = pos
+            .iter()
+            .zip(&labels)
+            .filter(|(_, &l)| l == main)
+            .map(|(p, _)| p.x)
+            .fold(f64::NEG_INFINITY, f64::max);
+        out.push((t * scale, (x + 0.5 * case.dp - x_wall) / a));
+    }
+    Ok(out.into_iter().unzip())
+}
+
+/// The front gauge of a dam-break run as (T = t sqrt(2 g / a), z/a): the largest x + dp/2 of
+/// any fluid particle, less the left wall's x, over a.
+pub fn dam_break_gauge_front(run: &Path) -> Result<(Vec<f64>, Vec<f64>)> {
+    let (_, _, tt, zz) = front_series(run)?;
+    Ok((tt, zz))
+}
+
+/// Ritter's (1892) frictionless shallow-water front speed 2 sqrt(g h0) for a column h0 = 2a
+/// high, in the references' units (z/a per unit T = t sqrt(2 g / a)): exactly 2.
+pub const RITTER_FRONT_SPEED: f64 = 2.0;
+
+/// The T from which the late front speed is fitted: past the 4a tank of the comparison,
+/// whose far wall the front reaches near T = 3.
+pub const LATE_FRONT_FROM: f64 = 4.0;
+
+/// The surge front's speed late in a long tank, against Martin & Moyce's, in z/a per unit T.
+#[derive(Clone, Debug)]
+pub struct FrontSpeed {
+    /// First T of the Martin & Moyce points fitted.
+    pub t_from: f64,
+    /// Last T of the points fitted.
+    pub t_to: f64,
+    /// How many points.
+    pub points: usize,
+    /// Least-squares slope of Martin & Moyce's z/a against T over those points.
+    pub reference: f64,
+    /// The same fit of the run's front at the same T.
+    pub simulated: f64,
+}
+
+/// Least-squares slope of y against x (at least two distinct x).
+pub fn least_squares_slope(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    sxy / sxx
+}
+
+/// The late front speed of a dam-break front (T, z/a) in a tank longer than 4a: ours and
+/// Martin & Moyce's, fitted over their points from T = `LATE_FRONT_FROM` to the end of the run.
+/// A time shift of either record (a release that is not instantaneous) leaves these slopes as
+/// they are. None when the run reaches fewer than five such points (T = 6.3; the 4a tank
+/// reaches none): fewer give a slope that one point's scatter moves by 10%.
+pub fn late_front_speed(tt: &[f64], zz: &[f64], data: &Path) -> Result<Option<FrontSpeed>> {
+    let pts: Vec<(f64, f64, f64)> = reference_rows(&data.join("dam_break_martin_moyce_1952.csv"))?
+        .into_iter()
+        .filter(|p| p.0 >= LATE_FRONT_FROM)
+        .filter_map(|(t, z)| interpolate(tt, zz, t).map(|s| (t, z, s)))
+        .collect();
+    if pts.len() < 5 {
+        return Ok(None);
+    }
+    let t: Vec<f64> = pts.iter().map(|p| p.0).collect();
+    let r: Vec<f64> = pts.iter().map(|p| p.1).collect();
+    let m: Vec<f64> = pts.iter().map(|p| p.2).collect();
+    Ok(Some(FrontSpeed {
+        t_from: t[0],
+        t_to: t[t.len() - 1],
+        points: t.len(),
+        reference: least_squares_slope(&t, &r),
+        simulated: least_squares_slope(&t, &m),
+    }))
+}
+
+/// The release delay that fits Martin & Moyce best, as a diagnosis: the Delta T (0 to 1, in
+/// steps of 0.005) by which delaying a front's (T, z/a) clock, z(T - Delta T) against their z(T), gives
+/// the smallest largest relative difference over their points from T = 0.8 within the run's span;
+/// returns (Delta T, that difference). A fitted number, not a measured one: the experiments do
+/// not record their release. None when fewer than three points are in the span.
+pub fn best_release_shift(tt: &[f64], zz: &[f64], data: &Path) -> Result<Option<(f64, f64)>> {
+    let refs: Vec<(f64, f64)> = reference_rows(&data.join("dam_break_martin_moyce_1952.csv"))?
+        .into_iter()
+        .filter(|p| p.0 >= 0.8 && interpolate(tt, zz, p.0).is_some())
+        .collect();
+    if refs.len() < 3 {
+        return Ok(None);
+    }
+    let worst = |dt: f64| {
+        refs.iter()
+            .map(|&(t, z)| {
+                interpolate(tt, zz, t - dt).map_or(f64::INFINITY, |s| (s / z - 1.0).abs())
+            })
+            .fold(0.0, f64::max)
+    };
+    Ok((0..=200)
+        .map(|k| 0.005 * k as f64)
+        .map(|dt| (dt, worst(dt)))
+        .min_by(|a, b| a.1.total_cmp(&b.1)))
 }
 
 /// One still-water pressure probe against hydrostatics.

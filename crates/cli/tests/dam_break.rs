@@ -7,8 +7,11 @@
 //! The issue asks for 7% against both. boomsph's front leads both experiments by 8% to 17% at
 //! a/40 (and by 11% to 19% at a/80: it converges away from them, not toward them), with the same
 //! lead under artificial viscosity and at coefh = 1.0. Against Martin & Moyce the lead is a nearly
-//! constant time shift, Delta T = 0.21 to 0.26, as a delayed release would give; SPH and other
-//! inviscid solvers are known to run ahead of these experiments (docs/validation.md). So the 7%
+//! constant time shift over T = 0.8 to 2.5, Delta T = 0.21 to 0.26, as a delayed release would
+//! give; SPH and other inviscid solvers are known to run ahead of these experiments. In a tank 16a
+//! long (docs/validation.md, "The long tank") mDBC's late front runs at the experiment's speed
+//! (-1.8% at a/80) and DBC's 9% faster; those runs take 10-30 minutes and are not in CI, but the
+//! functions that read them are tested below on made-up fronts and a short run. So the 7%
 //! test is kept, ignored, and reported as failing in the issue; the test that runs in CI checks
 //! what holds: the comparison and its figure are written, the front advances monotonically, and it
 //! leads both experiments by less than 20% (a regression guard, not a validation).
@@ -75,4 +78,108 @@ fn dam_break_front_within_7_percent_of_experiments() {
         "surge front off by more than 7%:\n{}",
         bad.join("\n")
     );
+}
+
+/// The late-front checks on a made-up run whose front is Martin & Moyce's own record 0.25 later
+/// in T (their points, interpolated, shifted): the fitted release delay comes back as 0.25 with no
+/// difference left; a front at a steady speed gives that speed; a run that ends before T = 4
+/// (the 4a tank's) has no late speed.
+#[test]
+fn late_front_speed_and_release_shift_read_back_a_known_front() {
+    let data = common::data_dir();
+    let dir = common::run_dir("dam_break_synthetic_front");
+    std::fs::create_dir_all(&dir).unwrap();
+    let c = common::builtin("dam-break", &[]);
+    std::fs::write(
+        dir.join("case.toml"),
+        boomsph::case::source("dam-break").unwrap().text,
+    )
+    .unwrap();
+    let mm: Vec<(f64, f64)> = std::fs::read_to_string(data.join("dam_break_martin_moyce_1952.csv"))
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with(|ch: char| ch.is_ascii_digit()))
+        .map(|l| {
+            let mut v = l.split(',').map(|x| x.parse::<f64>().unwrap());
+            (v.next().unwrap(), v.next().unwrap())
+        })
+        .collect();
+    let (a, g) = (0.25, c.physics.gravity[1].abs());
+    let scale = (2.0 * g / a).sqrt();
+    let (t, z): (Vec<f64>, Vec<f64>) = mm.iter().copied().unzip();
+    let mut csv = String::from("time_s,front.front_m\n");
+    // The run's T = their T - 0.25, from their first point to their last.
+    let shift = 0.25;
+    let mut tt = t[0] - shift;
+    while tt <= t[t.len() - 1] - shift {
+        let zr = boomsph::validate::interpolate(&t, &z, tt + shift).unwrap();
+        csv += &format!("{},{}\n", tt / scale, zr * a);
+        tt += 0.01;
+    }
+    std::fs::write(dir.join("gauges.csv"), csv).unwrap();
+    let (tt, zz) = boomsph::validate::dam_break_gauge_front(&dir).unwrap();
+    let (dt, worst) = boomsph::validate::best_release_shift(&tt, &zz, &data)
+        .unwrap()
+        .unwrap();
+    assert!((dt - shift).abs() < 1e-6, "{dt}");
+    assert!(worst < 1e-3, "{worst}");
+    // A front moving at a steady 1.8 z/a per unit T to T = 10: its speed exactly, against
+    // Martin & Moyce's ten points from T = 4.034 to 9.237 (their least-squares slope 1.715).
+    let steady = common::run_dir("dam_break_synthetic_steady");
+    std::fs::create_dir_all(&steady).unwrap();
+    std::fs::copy(dir.join("case.toml"), steady.join("case.toml")).unwrap();
+    let mut csv = String::from("time_s,front.front_m\n");
+    for k in 0..=1000 {
+        let tt = 0.01 * k as f64;
+        csv += &format!("{},{}\n", tt / scale, (1.0 + 1.8 * tt) * a);
+    }
+    std::fs::write(steady.join("gauges.csv"), csv).unwrap();
+    let (tt, zz) = boomsph::validate::dam_break_gauge_front(&steady).unwrap();
+    let v = boomsph::validate::late_front_speed(&tt, &zz, &data)
+        .unwrap()
+        .unwrap();
+    assert!(
+        v.points == 10
+            && v.t_from == 4.034
+            && v.t_to == 9.237
+            && (v.simulated - 1.8).abs() < 1e-6
+            && (v.reference - 1.715).abs() < 5e-4,
+        "{v:?}"
+    );
+    // The CI run in the 4a tank never reaches T = 4 with its front on the floor: no late speed.
+    let short = common::run_dir("dam_break_synthetic_short");
+    std::fs::create_dir_all(&short).unwrap();
+    std::fs::copy(dir.join("case.toml"), short.join("case.toml")).unwrap();
+    std::fs::write(
+        short.join("gauges.csv"),
+        "time_s,front.front_m\n0.0,0.25\n0.3,0.9\n",
+    )
+    .unwrap();
+    let (tt, zz) = boomsph::validate::dam_break_gauge_front(&short).unwrap();
+    assert!(boomsph::validate::late_front_speed(&tt, &zz, &data)
+        .unwrap()
+        .is_none());
+}
+
+/// The water body's front (the largest connected group of fluid particles, read from the
+/// particle files) is the front gauge's while the collapsing column has thrown nothing ahead:
+/// a/20 to T = 1.8 in the issue's tank, a few seconds.
+#[test]
+fn body_front_is_the_gauge_front_while_nothing_is_thrown_ahead() {
+    let c = common::builtin("dam-break", &["dp=0.0125", "time.end=0.2"]);
+    let dir = common::run_dir("dam_break_body_front");
+    let summary = common::run_case(&c, &dir, 2, false);
+    assert_eq!(summary["status"], "finished");
+    let (gt, gz) = boomsph::validate::dam_break_gauge_front(&dir).unwrap();
+    let (bt, bz) = boomsph::validate::dam_break_body_front(&dir).unwrap();
+    assert!(bt.len() >= 20, "{} frames", bt.len());
+    for (t, z) in bt.iter().zip(&bz) {
+        let g = boomsph::validate::interpolate(&gt, &gz, *t).unwrap();
+        // Particle files hold f32 positions: 1e-5 a is 2.5 micrometres.
+        assert!(
+            (z - g).abs() < 1e-5,
+            "T = {t:.3}: body {z:.5}, gauge {g:.5}"
+        );
+    }
+    assert!(bz.last().unwrap() > &1.5, "{bz:?}");
 }
