@@ -149,6 +149,11 @@ enum Cmd {
         /// TO. A shorter flume for a quick or a fine-resolution look at the height loss.
         #[arg(long, num_args = 2, value_names = ["FROM", "TO"])]
         between: Option<Vec<f64>>,
+        /// `dam-break` only: a tank 16a long (4 m) and 1.1 s, so that the front runs on to
+        /// Martin & Moyce's last point (T = 9.2): adds the late front speed and the best-fitting
+        /// release delay to the comparison (default folder runs/validate-dam-break-long).
+        #[arg(long)]
+        long_tank: bool,
     },
 }
 
@@ -562,7 +567,11 @@ fn real_main(cli: Cli) -> Result<()> {
             existing,
             periods,
             between,
+            long_tank,
         } => {
+            if long_tank && which != "dam-break" {
+                anyhow::bail!("--long-tank applies to `validate dam-break` only");
+            }
             if !periods.is_empty() && which != "waves" {
                 anyhow::bail!("--period applies to `validate waves` only");
             }
@@ -800,9 +809,24 @@ fn real_main(cli: Cli) -> Result<()> {
                 }
                 return Ok(());
             }
+            // The long tank's settings first, so that the user's --set (a dp, say) comes after.
+            let sets: Vec<String> = if long_tank {
+                boomsph::validate::DAM_BREAK_LONG_TANK
+                    .iter()
+                    .map(|s| s.to_string())
+                    .chain(sets)
+                    .collect()
+            } else {
+                sets
+            };
             let c = load(&base, &sets)?;
-            let out =
-                out.unwrap_or_else(|| PathBuf::from("runs").join(format!("validate-{which}")));
+            let out = out.unwrap_or_else(|| {
+                PathBuf::from("runs").join(if long_tank {
+                    "validate-dam-break-long".to_string()
+                } else {
+                    format!("validate-{which}")
+                })
+            });
             let opts = RunOptions {
                 out: out.clone(),
                 quiet,
@@ -1025,7 +1049,13 @@ comparing what the run wrote before it stopped"
                     }
                     println!("  (the late speeds and the fitted delay are reported, not judged)");
                 }
-                if let Some(r) = boomsph::validate::impact(&out)? {
+                // In the long tank the 4a tank's far-wall probe stands in open water: no impact.
+                let impact = if long_tank {
+                    None
+                } else {
+                    boomsph::validate::impact(&out)?
+                };
+                if let Some(r) = impact {
                     let ok = r.max_oscillation <= 0.2 * r.peak;
                     pass &= ok;
                     println!(

@@ -272,6 +272,16 @@ pub fn dam_break_gauge_front(run: &Path) -> Result<(Vec<f64>, Vec<f64>)> {
     Ok((tt, zz))
 }
 
+/// The `--set` overrides of `validate dam-break --long-tank`: the `dam-break` case's tank made 16a
+/// (4 m) long, run for 1.1 s (T = 9.7, past Martin & Moyce's last point at 9.2), gauges every
+/// 5 ms (the wall-pressure probe on the 4a tank's far wall then stands in open water, and its
+/// impact check is left out).
+pub const DAM_BREAK_LONG_TANK: &[&str] = &[
+    "geometry.wall.0.max=[4.0, 0.75]",
+    "time.end=1.1",
+    "time.gauges=0.005",
+];
+
 /// Ritter's (1892) frictionless shallow-water front speed 2 sqrt(g h0) for a column h0 = 2a
 /// high, in the references' units (z/a per unit T = t sqrt(2 g / a)): exactly 2.
 pub const RITTER_FRONT_SPEED: f64 = 2.0;

@@ -212,7 +212,23 @@ fn bad_cases_are_rejected_with_clear_messages() {
     assert!(
         out.contains("neither a built-in case") && out.contains("dam-break"),
         "{out}"
-    );
+    ); // A validation's own flag on another validation: refused before anything runs.
+    for (args, flag) in [
+        (
+            &["validate", "still-water", "--long-tank"][..],
+            "--long-tank",
+        ),
+        (
+            &["validate", "dam-break", "--period", "1.5"][..],
+            "--period",
+        ),
+    ] {
+        let (code, out) = boomsph(args, &dir);
+        assert!(
+            code == 1 && out.contains(flag) && out.contains("only"),
+            "{out}"
+        );
+    }
 }
 
 #[test]
