@@ -120,12 +120,19 @@ pub fn dam_break_column(case: &Case) -> Result<(f64, f64)> {
     }
 }
 
+/// A dam-break case's column width a (m), left wall x (m) and the time scale sqrt(2 g / a)
+/// (1/s) that makes T.
+fn dam_break_scales(case: &Case) -> Result<(f64, f64, f64)> {
+    let (a, x_wall) = dam_break_column(case)?;
+    let g = (case.physics.gravity[0].powi(2) + case.physics.gravity[1].powi(2)).sqrt();
+    Ok((a, x_wall, (2.0 * g / a).sqrt()))
+}
+
 /// A dam-break run's surge front in the references' units: the column width a (m), T = t
 /// sqrt(2 g / a) at each gauge output and the front's distance from the left wall over a.
 fn front_series(run: &Path) -> Result<(Case, f64, Vec<f64>, Vec<f64>)> {
     let case = crate::case::load_run_case(run)?;
-    let (a, x_wall) = dam_break_column(&case)?;
-    let g = (case.physics.gravity[0].powi(2) + case.physics.gravity[1].powi(2)).sqrt();
+    let (a, x_wall, scale) = dam_break_scales(&case)?;
     let front_name = case
         .gauges
         .iter()
@@ -137,7 +144,6 @@ fn front_series(run: &Path) -> Result<(Case, f64, Vec<f64>, Vec<f64>)> {
     let tab = Table::read(&run.join("gauges.csv"))?;
     let t = tab.column("time_s")?;
     let z = tab.column(&format!("{front_name}.front_m"))?;
-    let scale = (2.0 * g / a).sqrt();
     let tt: Vec<f64> = t.iter().map(|t| t * scale).collect();
     let zz: Vec<f64> = z.iter().map(|z| (z - x_wall) / a).collect();
     Ok((case, a, tt, zz))
@@ -230,10 +236,8 @@ pub fn dam_break(run: &Path, data: &Path, t_lo: f64, t_hi: f64) -> Result<Vec<Fr
 /// the front gauge (every fluid particle counts) it leaves out single particles and drops thrown
 /// or skidding ahead of the tip, which a free-slip floor lets run on.
 pub fn dam_break_body_front(run: &Path) -> Result<(Vec<f64>, Vec<f64>)> {
-    let (case, a, _, _) = front_series(run)?;
-    let (_, x_wall) = dam_break_column(&case)?;
-    let g = (case.physics.gravity[0].powi(2) + case.physics.gravity[1].powi(2)).sqrt();
-    let scale = (2.0 * g / a).sqrt();
+    let case = crate::case::load_run_case(run)?;
+    let (a, x_wall, scale) = dam_break_scales(&case)?;
     let mut out = Vec::new();
     for (t, path) in crate::output::run_frames(run)? {
         let f = crate::output::read_vtp(&path)?;
