@@ -642,7 +642,8 @@ fn verdict(pairs: &[(f64, f64)], dp: f64) -> String {
 /// The same claim judged on the late means (`retention_length_late_mean_m`, the mean over the
 /// last 10% of each run), appended to the claim's line: a retention length that swings with the
 /// waves can decide a claim at its last output step and leave it open over the run's end.
-/// Empty when a run lacks a late mean.
+/// `pairs` are (longer, shorter) as for `verdict`; with several, they share the shorter (boom A's
+/// late mean), said once. Empty when a run lacks a late mean.
 fn late_verdict(pairs: Option<Vec<(f64, f64)>>, dp: f64) -> String {
     match pairs {
         Some(p) if !p.is_empty() => {
