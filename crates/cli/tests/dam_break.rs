@@ -95,18 +95,10 @@ fn late_front_speed_and_release_shift_read_back_a_known_front() {
         boomsph::case::source("dam-break").unwrap().text,
     )
     .unwrap();
-    let mm: Vec<(f64, f64)> = std::fs::read_to_string(data.join("dam_break_martin_moyce_1952.csv"))
-        .unwrap()
-        .lines()
-        .filter(|l| l.starts_with(|ch: char| ch.is_ascii_digit()))
-        .map(|l| {
-            let mut v = l.split(',').map(|x| x.parse::<f64>().unwrap());
-            (v.next().unwrap(), v.next().unwrap())
-        })
-        .collect();
+    let mm = boomsph::validate::Table::read(&data.join("dam_break_martin_moyce_1952.csv")).unwrap();
     let (a, g) = (0.25, c.physics.gravity[1].abs());
     let scale = (2.0 * g / a).sqrt();
-    let (t, z): (Vec<f64>, Vec<f64>) = mm.iter().copied().unzip();
+    let (t, z): (Vec<f64>, Vec<f64>) = mm.rows.iter().map(|r| (r[0], r[1])).unzip();
     let mut csv = String::from("time_s,front.front_m\n");
     // The run's T = their T - 0.25, from their first point to their last.
     let shift = 0.25;

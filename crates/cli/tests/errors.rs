@@ -212,7 +212,8 @@ fn bad_cases_are_rejected_with_clear_messages() {
     assert!(
         out.contains("neither a built-in case") && out.contains("dam-break"),
         "{out}"
-    ); // A validation's own flag on another validation: refused before anything runs.
+    );
+    // A validation's own flag on another validation: refused before anything runs.
     for (args, flag) in [
         (
             &["validate", "still-water", "--long-tank"][..],
