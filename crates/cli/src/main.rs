@@ -1084,13 +1084,16 @@ comparing what the run wrote before it stopped"
                 // In a tank longer than 4a: what a release delay can and cannot explain, for the
                 // front gauge and for the front of the connected water body.
                 let gauge = boomsph::validate::dam_break_gauge_front(&out)?;
-                if boomsph::validate::late_front_speed(&gauge.0, &gauge.1, &data)?.is_some() {
+                if let Some(gauge_speed) =
+                    boomsph::validate::late_front_speed(&gauge.0, &gauge.1, &data)?
+                {
                     let body = boomsph::validate::dam_break_body_front(&out)?;
-                    for (what, (tt, zz)) in [
-                        ("front gauge (any fluid particle)", gauge),
-                        ("water body's front (connected particles)", body),
+                    let body_speed = boomsph::validate::late_front_speed(&body.0, &body.1, &data)?;
+                    for (what, (tt, zz), speed) in [
+                        ("front gauge (any fluid particle)", gauge, Some(gauge_speed)),
+                        ("water body's front (connected particles)", body, body_speed),
                     ] {
-                        let Some(v) = boomsph::validate::late_front_speed(&tt, &zz, &data)? else {
+                        let Some(v) = speed else {
                             continue;
                         };
                         println!(
