@@ -776,6 +776,11 @@ fn real_main(cli: Cli) -> Result<()> {
                     dirs[0].join("towed.png").display(),
                     dirs[0].join("towed_vs_still.png").display()
                 );
+                if let Some((t, l)) = boomsph::validate_bodies::towed_surface_layer(&dirs[0])? {
+                    println!(
+                        "  at t = {t:.2} s the top three rows of water move with the box (over half its speed) for {l:.2} m ahead of its front face (reported, not judged; docs/validation.md, section 14)"
+                    );
+                }
                 println!("towed box: {}", if ok { "pass" } else { "FAIL" });
                 if !ok {
                     std::process::exit(2);

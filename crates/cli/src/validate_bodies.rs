@@ -469,6 +469,94 @@ pub fn towed_from_rest(towed_run: &Path, still_run: &Path) -> Result<TowedFromRe
     })
 }
 
+/// [`surface_layer_ahead`] at a towed run's last particle file, for the top three rows: the
+/// time (s) and the layer's length ahead of the front face (m); the rest level is the first
+/// file's highest fluid particle plus dp/2. None where there is no layer to measure.
+pub fn towed_surface_layer(run: &Path) -> Result<Option<(f64, f64)>> {
+    let case = crate::case::load_run_case(run)?;
+    let DofSpec::Tow { speed, .. } = case.bodies.first().map(|b| &b.x).unwrap_or(&DofSpec::Free)
+    else {
+        bail!("the towed check needs bodies.0.x = {{ tow = SPEED, ramp = S }}");
+    };
+    let frames = crate::output::run_frames(run)?;
+    let (Some((_, first)), Some((t, last))) = (frames.first(), frames.last()) else {
+        return Ok(None);
+    };
+    let f0 = crate::output::read_vtp(first)?;
+    let top = f0
+        .pos
+        .iter()
+        .zip(&f0.kind)
+        .filter(|(_, k)| **k == 0)
+        .map(|(p, _)| p[1] as f64)
+        .fold(f64::NEG_INFINITY, f64::max)
+        + 0.5 * case.dp;
+    let f = crate::output::read_vtp(last)?;
+    Ok(surface_layer_ahead(&f, *speed, top, case.dp, 3.0).map(|l| (*t, l)))
+}
+
+/// How far ahead of a towed body the surface water moves with it, in one particle frame (m):
+/// from the body's front face (its particles' extreme x in the direction of `speed`, m/s) to the
+/// first 0.1 m bin ahead in which the fluid particles of the top `rows` rows (z above `top -
+/// rows dp`, `top` the water's rest level, m) move, relative to the water's mean x velocity, at
+/// under half the body's speed. Water passes under a bluff body at low Froude number and such a
+/// layer should reach no further than the bow's stagnation region; docs/validation.md, section
+/// 14, found one growing to metres in the towed box. None where the frame has no body or no
+/// surface particles ahead. `frame.kind` 2 marks body particles.
+pub fn surface_layer_ahead(
+    frame: &crate::output::Frame,
+    speed: f64,
+    top: f64,
+    dp: f64,
+    rows: f64,
+) -> Option<f64> {
+    let dir = speed.signum();
+    let front = frame
+        .pos
+        .iter()
+        .zip(&frame.kind)
+        .filter(|(_, k)| **k == 2)
+        .map(|(p, _)| dir * p[0] as f64)
+        .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))))?;
+    let fluid: Vec<([f32; 2], [f32; 2])> = frame
+        .pos
+        .iter()
+        .zip(&frame.vel)
+        .zip(&frame.kind)
+        .filter(|(_, k)| **k == 0)
+        .map(|((p, v), _)| (*p, *v))
+        .collect();
+    if fluid.is_empty() {
+        return None;
+    }
+    let drift = fluid.iter().map(|(_, v)| v[0] as f64).sum::<f64>() / fluid.len() as f64;
+    // Surface particles ahead of the face: (distance ahead, relative speed along the tow).
+    let ahead: Vec<(f64, f64)> = fluid
+        .iter()
+        .filter(|(p, _)| p[1] as f64 > top - rows * dp)
+        .map(|(p, v)| (dir * p[0] as f64 - front, dir * (v[0] as f64 - drift)))
+        .filter(|(d, _)| *d > 0.0)
+        .collect();
+    let far = ahead.iter().map(|(d, _)| *d).fold(0.0f64, f64::max);
+    if ahead.is_empty() {
+        return None;
+    }
+    let bin = 0.1;
+    let mut k = 0;
+    while (k as f64) * bin < far {
+        let (lo, hi) = (k as f64 * bin, (k + 1) as f64 * bin);
+        let (sum, n) = ahead
+            .iter()
+            .filter(|(d, _)| *d >= lo && *d < hi)
+            .fold((0.0, 0usize), |(s, n), (_, u)| (s + u, n + 1));
+        if n > 0 && sum / (n as f64) < 0.5 * speed.abs() {
+            return Some(lo);
+        }
+        k += 1;
+    }
+    Some(far)
+}
+
 /// The regular-wave check of a run with a piston wave maker.
 #[derive(Clone, Debug)]
 pub struct WaveCheck {
@@ -744,6 +832,38 @@ pub fn flume_sets(height: f64, period: f64, from: f64, to: f64) -> Vec<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A synthetic frame: a 10 x 1 m water lattice at rest (0.05 m) drifting at 0.01 m/s, a body
+    /// at x = 6-6.3 towed toward -x at 0.3 m/s, and the top three rows moving with it (0.29 m/s)
+    /// for 1.2 m ahead of its front face: the layer's length is found to the bin (0.1 m), and a
+    /// layer that does not move is found to have none.
+    #[test]
+    fn surface_layer_ahead_finds_the_moving_rows() {
+        let dp = 0.05;
+        let mut f = crate::output::Frame::default();
+        for i in 0..200 {
+            for j in 0..20 {
+                let (x, z) = ((i as f64 + 0.5) * dp, (j as f64 + 0.5) * dp);
+                let moving = z > 1.0 - 3.0 * dp && x < 6.0 && x > 6.0 - 1.2;
+                f.pos.push([x as f32, z as f32]);
+                f.vel.push([if moving { -0.29 } else { 0.01 }, 0.0]);
+                f.kind.push(0);
+            }
+        }
+        for i in 0..6 {
+            f.pos.push([6.0 + (i as f32 + 0.5) * 0.05, 0.95]);
+            f.vel.push([-0.3, 0.0]);
+            f.kind.push(2);
+        }
+        let l = surface_layer_ahead(&f, -0.3, 1.0, dp, 3.0).unwrap();
+        assert!((l - 1.2).abs() < 0.1 + 1e-9, "layer {l} m");
+        for v in f.vel.iter_mut().zip(&f.kind).filter(|(_, k)| **k == 0) {
+            v.0[0] = 0.01;
+        }
+        assert_eq!(surface_layer_ahead(&f, -0.3, 1.0, dp, 3.0), Some(0.0));
+        f.kind.iter_mut().for_each(|k| *k = 0);
+        assert_eq!(surface_layer_ahead(&f, -0.3, 1.0, dp, 3.0), None);
+    }
 
     /// The separation recovers incident and reflected amplitudes and the wave number from exact
     /// complex amplitudes at gauges a third of a wavelength apart, and finds R = 0 for a

@@ -371,6 +371,13 @@ fn towed_box_in_the_open_channel_against_its_still_twin() {
         "heave from the twin's level {} m",
         r.heave_from_rest
     );
+    // The surface layer's length is read from the last particle file (its value is reported,
+    // not judged: docs/validation.md, section 14).
+    let (t, l) = validate_bodies::towed_surface_layer(&dirs[0])
+        .unwrap()
+        .expect("a surface layer ahead of the box");
+    assert!((t - 1.5).abs() < 1e-3, "last frame at {t} s");
+    assert!((0.0..10.0).contains(&l), "layer {l} m");
     // 1 m of water, 0.1 m draft, 0.3 m/s: the estimate printed beside the heave.
     let expect = 0.09 / (2.0 * 9.81) * ((1.0f64 / 0.9).powi(2) - 1.0);
     let sq = r.towed.squat_estimate.unwrap();
