@@ -537,24 +537,23 @@ pub fn surface_layer_ahead(
         .map(|(p, v)| (dir * p[0] as f64 - front, dir * (v[0] as f64 - drift)))
         .filter(|(d, _)| *d > 0.0)
         .collect();
-    let far = ahead.iter().map(|(d, _)| *d).fold(0.0f64, f64::max);
     if ahead.is_empty() {
         return None;
     }
+    // Mean relative speed per 0.1 m bin ahead, in one pass; the first slow bin ends the layer.
     let bin = 0.1;
-    let mut k = 0;
-    while (k as f64) * bin < far {
-        let (lo, hi) = (k as f64 * bin, (k + 1) as f64 * bin);
-        let (sum, n) = ahead
-            .iter()
-            .filter(|(d, _)| *d >= lo && *d < hi)
-            .fold((0.0, 0usize), |(s, n), (_, u)| (s + u, n + 1));
-        if n > 0 && sum / (n as f64) < 0.5 * speed.abs() {
-            return Some(lo);
-        }
-        k += 1;
+    let far = ahead.iter().map(|(d, _)| *d).fold(0.0f64, f64::max);
+    let mut bins = vec![(0.0f64, 0usize); (far / bin) as usize + 1];
+    for (d, u) in &ahead {
+        let b = &mut bins[(d / bin) as usize];
+        b.0 += u;
+        b.1 += 1;
     }
-    Some(far)
+    Some(
+        bins.iter()
+            .position(|(sum, n)| *n > 0 && sum / (*n as f64) < 0.5 * speed.abs())
+            .map_or(far, |k| k as f64 * bin),
+    )
 }
 
 /// The regular-wave check of a run with a piston wave maker.
@@ -833,7 +832,7 @@ pub fn flume_sets(height: f64, period: f64, from: f64, to: f64) -> Vec<String> {
 mod tests {
     use super::*;
 
-    /// A synthetic frame: a 10 x 1 m water lattice at rest (0.05 m) drifting at 0.01 m/s, a body
+    /// A synthetic frame: a 10 x 1 m water lattice (spacing 0.05 m) drifting at 0.01 m/s, a body
     /// at x = 6-6.3 towed toward -x at 0.3 m/s, and the top three rows moving with it (0.29 m/s)
     /// for 1.2 m ahead of its front face: the layer's length is found to the bin (0.1 m), and a
     /// layer that does not move is found to have none.
