@@ -935,17 +935,30 @@ pub fn load(src: &Source, sets: &[String]) -> Result<Case> {
     }
     merge_fluid_library(&mut table);
     let case: Case = serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
-        let path = e.path().to_string();
         // The inner message alone: its Display repeats the key ("in `dp`") on lines of its own.
         anyhow!(
-            "{}: key `{}`: {}",
+            "{}: {}",
             src.label,
-            path,
-            e.inner().message().trim()
+            key_error(&e.path().to_string(), e.inner().message().trim())
         )
     })?;
     validate(&case).map_err(|e| anyhow!("{}: {e}", src.label))?;
     Ok(case)
+}
+
+/// A deserialisation error as the user reads it: the key's path in the case (`path`, "." for
+/// the top level, as serde_path_to_error writes it) and the message. A missing key is named in
+/// full ("key `time.end` is missing"), not as its table plus serde's "missing field".
+fn key_error(path: &str, message: &str) -> String {
+    let missing = message
+        .strip_prefix("missing field `")
+        .and_then(|m| m.strip_suffix('`'));
+    match (path, missing) {
+        (".", Some(f)) => format!("key `{f}` is missing (it has no default)"),
+        (p, Some(f)) => format!("key `{p}.{f}` is missing (it has no default)"),
+        (".", None) => message.to_string(),
+        (p, None) => format!("key `{p}`: {message}"),
+    }
 }
 
 /// Applies one `KEY=VALUE` to a TOML table. KEY is a dotted path; a number selects an array
@@ -1726,6 +1739,24 @@ pub fn to_toml(c: &Case) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A missing key is named with its full path, a top-level one too (not as "key `.`").
+    #[test]
+    fn missing_keys_are_named_in_full() {
+        let err = |text: &str| {
+            let src = Source {
+                label: "my.toml".into(),
+                text: text.into(),
+            };
+            load(&src, &[]).unwrap_err().to_string()
+        };
+        let e = err("dp = 0.01\n[time]\nend = 1.0\noutput = 0.1\n");
+        assert_eq!(e, "my.toml: key `name` is missing (it has no default)");
+        let e = err("name = \"x\"\ndp = 0.01\n[time]\noutput = 0.1\n");
+        assert_eq!(e, "my.toml: key `time.end` is missing (it has no default)");
+        assert_eq!(key_error("dp", "invalid type"), "key `dp`: invalid type");
+        assert_eq!(key_error(".", "something else"), "something else");
+    }
 
     /// `--set` replaces a list element, appends one at index len, and names the list's length
     /// for anything further out (or a key below an element that does not exist yet).
