@@ -243,7 +243,10 @@ pub fn report(run: &Path) -> Result<String> {
         }
         let mut esc = Vec::new();
         for (k, (c, l)) in [
-            ("escaped_fraction", "escaped past the skirt"),
+            (
+                "escaped_fraction",
+                "escaped behind the boom (under or over)",
+            ),
             ("on_skirt_fraction", "below the float, on the skirt"),
             ("shed_fraction", "below the float, shed"),
         ]

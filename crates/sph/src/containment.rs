@@ -1,7 +1,7 @@
 //! Oil-containment metrics on a set of oil particles and a boom: the body of oil held against
 //! the boom (clustered by neighbour connectivity), its retention length and thickness, and the
-//! oil that has escaped past the skirt. Pure functions of positions, so that they can be tested
-//! on particle sets with a known answer.
+//! oil that has escaped behind the skirt (under it or over the float). Pure functions of
+//! positions, so that they can be tested on particle sets with a known answer.
 
 use crate::math::{Real, Vector};
 use std::collections::HashMap;
