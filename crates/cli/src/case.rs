@@ -933,6 +933,7 @@ pub fn load(src: &Source, sets: &[String]) -> Result<Case> {
     for s in sets {
         apply_set(&mut table, s).map_err(|e| anyhow!("--set {s}: {e}"))?;
     }
+    note_sets_in_description(&mut table, sets);
     merge_fluid_library(&mut table);
     let case: Case = serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
         // The inner message alone: its Display repeats the key ("in `dp`") on lines of its own.
@@ -944,6 +945,53 @@ pub fn load(src: &Source, sets: &[String]) -> Result<Case> {
     })?;
     validate(&case).map_err(|e| anyhow!("{}: {e}", src.label))?;
     Ok(case)
+}
+
+/// Appends the `--set` overrides to the case's description, so that the `case.toml` of a run
+/// (and `show`, `report`) say what was changed from the case file: "...; run with dp=0.04,
+/// boom.type=B". Left alone when no override was given or one sets `description` itself.
+fn note_sets_in_description(table: &mut toml::Table, sets: &[String]) {
+    let keys: Vec<&str> = sets
+        .iter()
+        .map(|s| s.split_once('=').map_or(s.as_str(), |(k, _)| k).trim())
+        .collect();
+    if sets.is_empty() || keys.contains(&"description") {
+        return;
+    }
+    let written = table
+        .get("description")
+        .and_then(toml::Value::as_str)
+        .unwrap_or("")
+        .trim_end()
+        .to_string();
+    let list = sets
+        .iter()
+        .map(|s| {
+            let (k, v) = s.split_once('=').unwrap_or((s.as_str(), ""));
+            format!("{}={}", k.trim(), v.trim())
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    let text = if written.is_empty() {
+        format!("run with {list}")
+    } else {
+        format!("{written}; run with {list}")
+    };
+    table.insert("description".into(), toml::Value::String(text));
+}
+
+/// Whether two cases describe the same run: equal in everything but the free-text
+/// description (which carries the `--set` overrides, `note_sets_in_description`) and, with
+/// `ignore_end`, `time.end` (the one setting a resumed run may change).
+pub fn same_run(a: &Case, b: &Case, ignore_end: bool) -> bool {
+    let (mut a, mut b) = (a.clone(), b.clone());
+    a.description.clear();
+    b.description.clear();
+    if ignore_end {
+        a.time.end = 0.0;
+        b.time.end = 0.0;
+    }
+    a == b
 }
 
 /// A deserialisation error as the user reads it: the key's path in the case (`path`, "." for
@@ -1756,6 +1804,38 @@ mod tests {
         assert_eq!(e, "my.toml: key `time.end` is missing (it has no default)");
         assert_eq!(key_error("dp", "invalid type"), "key `dp`: invalid type");
         assert_eq!(key_error(".", "something else"), "something else");
+    }
+
+    /// `--set` overrides are appended to the description, survive the run folder's
+    /// `case.toml` unchanged, and do not make two cases of one run differ.
+    #[test]
+    fn sets_are_noted_in_the_description() {
+        let src = source("still-water").unwrap();
+        let plain = load(&src, &[]).unwrap();
+        let sets = ["dp=0.04".to_string(), "time.end = 2".to_string()];
+        let c = load(&src, &sets).unwrap();
+        assert_eq!(
+            c.description,
+            format!(
+                "{}; run with dp=0.04, time.end=2",
+                plain.description.trim_end()
+            )
+        );
+        let again = load(
+            &Source {
+                label: "case.toml".into(),
+                text: to_toml(&c),
+            },
+            &[],
+        )
+        .unwrap();
+        assert_eq!(again.description, c.description);
+        assert!(same_run(&again, &c, false));
+        let longer = load(&src, &["dp=0.04".to_string(), "time.end=3".to_string()]).unwrap();
+        assert!(same_run(&longer, &c, true) && !same_run(&longer, &c, false));
+        assert!(!same_run(&plain, &c, true), "dp differs");
+        let own = load(&src, &["description=\"mine\"".to_string()]).unwrap();
+        assert_eq!(own.description, "mine");
     }
 
     /// `--set` replaces a list element, appends one at index len, and names the list's length

@@ -158,14 +158,14 @@ pub fn report(run: &Path) -> Result<String> {
     let case = crate::case::load_run_case(run)?;
     let dir: PathBuf = run.join("report");
     std::fs::create_dir_all(&dir)?;
-    // The case's description is the text of the case file, written before any `--set` (a
-    // sweep's runs all carry their base case's): the settings that differ are stated below.
+    // The case's description is the case file's text followed by the run's `--set` overrides
+    // ("; run with boom.type=B, ..."; runs made before 2026-12-22 lack that tail).
     let folder = run.file_name().map_or_else(
         || run.display().to_string(),
         |f| f.to_string_lossy().into_owned(),
     );
     let mut md = format!(
-        "# Run `{folder}`\n\nCase `{}`; its description, as written before any `--set`: {}\n\n",
+        "# Run `{folder}`\n\nCase `{}`: {}\n\n",
         case.name, case.description
     );
     let _ = writeln!(

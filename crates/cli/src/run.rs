@@ -228,13 +228,6 @@ fn clear_previous(out: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Case text without `time.end`, to compare a resumed case with the one that started the run.
-fn without_end(c: &Case) -> String {
-    let mut c = c.clone();
-    c.time.end = 0.0;
-    crate::case::to_toml(&c)
-}
-
 /// Fluid totals of one phase.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PhaseTotals {
@@ -331,7 +324,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
     let (mut solver, mut meta) = if opts.resume {
         let old_case = crate::case::load_run_case(out)
             .with_context(|| format!("--resume: no run to resume in {}", out.display()))?;
-        if without_end(&old_case) != without_end(case) {
+        if !crate::case::same_run(&old_case, case, true) {
             bail!(
                 "--resume: the case differs from the one that started the run in {} (only time.end may change)",
                 out.display()

@@ -217,7 +217,7 @@ pub fn cell_case(s: &Sweep, cell: &Cell, user_sets: &[String]) -> Result<Case> {
 
 /// Whether the run folder holds a finished run of exactly this case.
 fn finished(dir: &Path, c: &Case) -> bool {
-    let same = case::load_run_case(dir).is_ok_and(|old| old == *c);
+    let same = case::load_run_case(dir).is_ok_and(|old| case::same_run(&old, c, false));
     let done = std::fs::read_to_string(dir.join("summary.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<Value>(&t).ok())
@@ -228,13 +228,7 @@ fn finished(dir: &Path, c: &Case) -> bool {
 /// Whether the folder holds a checkpoint of this case to resume from.
 fn resumable(dir: &Path, c: &Case) -> bool {
     dir.join("checkpoint/state.bin").exists()
-        && case::load_run_case(dir).is_ok_and(|old| {
-            let mut a = old.clone();
-            let mut b = c.clone();
-            a.time.end = 0.0;
-            b.time.end = 0.0;
-            a == b
-        })
+        && case::load_run_case(dir).is_ok_and(|old| case::same_run(&old, c, true))
 }
 
 /// Options of `boomsph sweep`.
