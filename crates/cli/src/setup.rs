@@ -167,6 +167,145 @@ fn polygon_rows(region: &BodyRegion, dp: Real, rows: u32) -> Vec<Vector> {
     out
 }
 
+/// Warnings for bodies whose prescribed motion would carry them into a wall or another body
+/// during the run (0 to `end` s): a towed boom that reaches the wave maker, a paddle driven
+/// into the tank's end. Each moving body's particles are followed along its prescribed x and z
+/// motions (free and locked degrees of freedom taken as still, a prescribed rotation ignored),
+/// in steps of at most dp/4 of relative travel, against every other solid's particles (a
+/// driven body's along its own motion); the first time two particles come closer than 0.75
+/// dp (each sits dp/2 inside its solid's face: the faces overlap by dp/4) is reported. A pair
+/// already that close at t = 0 is not judged; a body resting on a wall, faces touching, has its
+/// particles dp from the wall's and is judged.
+pub fn prescribed_contacts(c: &Case, bodies: &[BodyDef], p: &Particles, end: Real) -> Vec<String> {
+    let dp = c.dp;
+    let n_walls = c.geometry.wall.len();
+    let shift = |k: Option<usize>, t: Real| -> Vector {
+        let Some(b) = k.map(|k| &bodies[k]) else {
+            return Vector::ZERO;
+        };
+        let at = |d: &Dof| match d {
+            Dof::Prescribed(m) => m.at(t).0,
+            _ => 0.0,
+        };
+        Vector::new(at(&b.dofs[0]), at(&b.dofs[1]))
+    };
+    let speed = |k: Option<usize>, t: Real| -> Real {
+        let Some(b) = k.map(|k| &bodies[k]) else {
+            return 0.0;
+        };
+        let at = |d: &Dof| match d {
+            Dof::Prescribed(m) => m.at(t).1,
+            _ => 0.0,
+        };
+        Vector::new(at(&b.dofs[0]), at(&b.dofs[1])).length()
+    };
+    let moves = |b: &BodyDef| {
+        b.dofs[..2].iter().any(|d| match d {
+            Dof::Prescribed(m) => (0..=64).any(|i| m.at(end * i as Real / 64.0).0 != 0.0),
+            _ => false,
+        })
+    };
+    // Solids by object index: walls first, then bodies (as setup numbers them).
+    let n_obj = n_walls + bodies.len();
+    let body_of = |o: usize| (o >= n_walls).then(|| o - n_walls);
+    let name = |o: usize| match body_of(o) {
+        None => format!("geometry.wall[{o}]"),
+        Some(k) if c.boom.is_some() && bodies[k].name == crate::boom::BOOM_BODY => {
+            "the boom".to_string()
+        }
+        Some(k) => format!("bodies.{}", bodies[k].name),
+    };
+    let mut pts: Vec<Vec<Vector>> = vec![Vec::new(); n_obj];
+    for i in 0..p.n_bound {
+        let o = p.object[i] as usize;
+        if o < n_obj {
+            pts[o].push(p.pos[i]);
+        }
+    }
+    let hashes: Vec<PointHash> = pts
+        .iter()
+        .map(|v| {
+            let mut h = PointHash::new(dp);
+            for q in v {
+                h.insert(*q);
+            }
+            h
+        })
+        .collect();
+    // Every contact: (time, moving body's object, other object, where).
+    let mut hits: Vec<(Real, usize, usize, Vector)> = Vec::new();
+    for (k, b) in bodies.iter().enumerate() {
+        if !moves(b) {
+            continue;
+        }
+        let ob = b.object as usize;
+        for oj in (0..n_obj).filter(|&o| o != ob && !pts[o].is_empty()) {
+            let kj = body_of(oj);
+            let touch = |t: Real| {
+                let d = shift(Some(k), t) - shift(kj, t);
+                pts[ob].iter().find_map(|q| {
+                    hashes[oj]
+                        .near(*q + d, 0.75 * dp)
+                        .map(|_| *q + shift(Some(k), t))
+                })
+            };
+            if touch(0.0).is_some() {
+                continue;
+            }
+            let mut t = 0.0;
+            while t < end {
+                let v = speed(Some(k), t) + speed(kj, t);
+                // At most dp/4 of relative travel per step (the speed is smooth or piecewise
+                // constant), and no fewer than 2000 steps over the run.
+                let dt = (0.25 * dp / v.max(1e-12)).min(end / 2000.0);
+                t = (t + dt).min(end);
+                if let Some(q) = touch(t) {
+                    hits.push((t, ob, oj, q));
+                    break;
+                }
+            }
+        }
+    }
+    // The first contact of each moving body, and a pair of moving bodies once.
+    // At one time, the body that has travelled further first (the boom that reaches a
+    // paddle, not the paddle).
+    let travel = |o: usize, t: Real| shift(body_of(o), t).length();
+    hits.sort_by(|a, b| {
+        a.0.total_cmp(&b.0)
+            .then(travel(b.1, b.0).total_cmp(&travel(a.1, a.0)))
+    });
+    let mut seen = Vec::new();
+    let mut out = Vec::new();
+    for (t, ob, oj, q) in hits {
+        if seen.contains(&ob) {
+            continue;
+        }
+        seen.push(ob);
+        let other_moves = body_of(oj).is_some_and(|j| moves(&bodies[j]));
+        if other_moves {
+            if seen.contains(&oj) {
+                continue;
+            }
+            seen.push(oj);
+        }
+        let (a, b) = (name(ob), name(oj));
+        out.push(if other_moves {
+            format!(
+                "{a} meets {b} at t = {t:.2} s near ({}, {}) m: their prescribed motions bring them into each other (by dp/4) before time.end = {end} s; start them further apart, or end the run sooner",
+                len(q.x),
+                len(q.y)
+            )
+        } else {
+            format!(
+                "{a} meets {b} at t = {t:.2} s near ({}, {}) m: its prescribed motion brings it into {b} (by dp/4) before time.end = {end} s; start it further away, or end the run sooner",
+                len(q.x),
+                len(q.y)
+            )
+        });
+    }
+    out
+}
+
 /// The solver's motion for one degree of freedom; a wave maker's waves are pushed to `waves`.
 fn dof_of(spec: &DofSpec, g: Real, name: &str, waves: &mut Vec<(String, PistonWaves)>) -> Dof {
     match spec {
@@ -1311,6 +1450,14 @@ pub fn build(c: &Case) -> Result<Setup> {
             })
             .collect(),
     };
+    if !c.domain.periodic_x {
+        warnings.extend(prescribed_contacts(
+            c,
+            &config.bodies,
+            &particles,
+            c.time.end,
+        ));
+    }
     if c.time.output < 0.2 * h / c0 {
         warnings.push(format!(
             "time.output = {} s is shorter than one time step (about {:.2e} s): every step will be written",
@@ -1345,6 +1492,51 @@ mod tests {
     }
 
     const HEAD: &str = "name = \"t\"\ndp = 0.01\n[time]\nend = 0.1\noutput = 0.1\n";
+
+    /// A box towed at 0.5 m/s from 0.6 m in front of a tank's end wall meets it after about
+    /// 1.2 s: `check` says so when the
+    /// run is longer, names the wall and the time, and says nothing for a shorter run or for a
+    /// box towed away from it.
+    #[test]
+    fn a_towed_body_that_reaches_a_wall_is_reported() {
+        let text = |end: f64, speed: f64| {
+            format!(
+                "name = \"t\"\ndp = 0.05\n[time]\nend = {end}\noutput = 0.1\n\
+                 [[geometry.fluid]]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [3.0, 0.5]\n\
+                 [[geometry.wall]]\nshape = \"tank\"\nmin = [0.0, 0.0]\nmax = [3.0, 1.0]\nlayers = 2\n\
+                 [[bodies]]\nname = \"b\"\nshape = \"box\"\nmin = [0.6, 0.4]\nmax = [0.9, 0.6]\n\
+                 density = 500.0\nx = {{ tow = {speed} }}\nz = \"locked\"\nrotation = \"locked\"\n"
+            )
+        };
+        let warn = |end: f64, speed: f64| {
+            let c = case(&text(end, speed));
+            let s = build(&c).unwrap();
+            s.warnings
+                .into_iter()
+                .filter(|w| w.contains("meets"))
+                .collect::<Vec<_>>()
+        };
+        let w = warn(3.0, -0.5);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            w[0].starts_with("bodies.b meets geometry.wall[0] at t = 1."),
+            "{}",
+            w[0]
+        );
+        let t: f64 = w[0]["bodies.b meets geometry.wall[0] at t = ".len()..]
+            .split(' ')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        // The box's outer particles sit dp/2 inside its face, the wall's dp/2 outside the tank:
+        // they come within 0.75 dp once the box's face is dp/4 into the wall's, after
+        // (0.6 + 0.0125) / 0.5 = 1.225 s (steps of end/2000 = 1.5 ms here; the message
+        // rounds to 10 ms).
+        assert!((t - 1.225).abs() <= 0.006, "{t}");
+        assert!(warn(1.0, -0.5).is_empty());
+        assert!(warn(3.0, 0.2).is_empty());
+    }
 
     /// A fluid box fills its length to the wall when the spacing is typed to a dozen digits: a
     /// 12 m box at dp = 0.0166666666667 (1/60 rounded) is 720 columns, not 719 with a gap of one
