@@ -258,6 +258,10 @@ pub fn centre_line(segments: &[Segment], top: Vector) -> Vec<Vector> {
 /// The polyline `c` offset by `d` (m) to its left (seen walking from the first point to the
 /// last), with mitred joins.
 pub fn offset_line(c: &[Vector], d: Real) -> Vec<Vector> {
+    if c.len() < 2 {
+        // A single point (a skirt of no length) has no direction to offset along.
+        return c.to_vec();
+    }
     let normal = |a: Vector, b: Vector| (b - a).normalize_or_zero().perp();
     (0..c.len())
         .map(|i| {
@@ -476,8 +480,9 @@ pub fn geometry(b: &Boom, dp: Real, waterline: Real, rho_water: Real) -> BoomGeo
             ));
         }
     }
-    // The skirt: rows dp apart across the thickness, each spaced about dp along its length.
-    for k in 0..rows {
+    // The skirt: rows dp apart across the thickness, each spaced about dp along its length
+    // (none for a skirt of no height: the line is its top point alone).
+    for k in (0..rows).filter(|_| line.len() >= 2) {
         let row = offset_line(&line, -0.5 * t + (k as Real + 0.5) * dp);
         let n = ((polyline_length(&row) / dp).round() as usize).max(1);
         particles.extend(points_along(&row, n));

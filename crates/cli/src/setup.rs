@@ -171,7 +171,7 @@ fn polygon_rows(region: &BodyRegion, dp: Real, rows: u32) -> Vec<Vector> {
 /// during the run (0 to `end` s): a towed boom that reaches the wave maker, a paddle driven
 /// into the tank's end. Each moving body's particles are followed along its prescribed x and z
 /// motions (free and locked degrees of freedom taken as still, a prescribed rotation ignored),
-/// in steps of at most dp/4 of relative travel, against every other solid's particles (a
+/// in steps of at most dp/4 of relative travel (at most 200,000 steps), against every other solid's particles (a
 /// driven body's along its own motion); the first time two particles come closer than 0.75
 /// dp (each sits dp/2 inside its solid's face: the faces overlap by dp/4) is reported. A pair
 /// already that close at t = 0 is not judged; a body resting on a wall, faces touching, has its
@@ -256,8 +256,11 @@ pub fn prescribed_contacts(c: &Case, bodies: &[BodyDef], p: &Particles, end: Rea
             while t < end {
                 let v = speed(Some(k), t) + speed(kj, t);
                 // At most dp/4 of relative travel per step (the speed is smooth or piecewise
-                // constant), and no fewer than 2000 steps over the run.
-                let dt = (0.25 * dp / v.max(1e-12)).min(end / 2000.0);
+                // constant), no fewer than 2000 steps over the run, and no more than 200,000
+                // (a run of days at speed would be checked more coarsely).
+                let dt = (0.25 * dp / v.max(1e-12))
+                    .min(end / 2000.0)
+                    .max(end / 200_000.0);
                 t = (t + dt).min(end);
                 if let Some(q) = touch(t) {
                     hits.push((t, ob, oj, q));

@@ -1,0 +1,73 @@
+//! No case input makes boomsph panic: every setting of every built-in case, one at a time,
+//! given values of the wrong sign, size and type, is either rejected with an error or built.
+//! (The design's rule: "no input can make it panic"; errors.rs checks the messages of chosen
+//! bad inputs, this test sweeps all keys.)
+
+use boomsph::case::{self, Source};
+use boomsph::setup;
+
+/// The leaf keys of a TOML value as `--set` paths (`a.b`, `list.0.x`).
+fn leaves(prefix: &str, v: &toml::Value, out: &mut Vec<String>) {
+    match v {
+        toml::Value::Table(t) => {
+            for (k, x) in t {
+                let p = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                leaves(&p, x, out);
+            }
+        }
+        toml::Value::Array(a) if !a.is_empty() => {
+            for (i, x) in a.iter().enumerate() {
+                leaves(&format!("{prefix}.{i}"), x, out);
+            }
+        }
+        _ => out.push(prefix.to_string()),
+    }
+}
+
+#[test]
+fn no_setting_of_a_builtin_case_makes_it_panic() {
+    // Values that are wrong for most keys: zero, negative, huge, not a number, another type.
+    let values = [
+        "0", "-1", "1e300", "-1e300", "nan", "inf", "\"text\"", "true", "[]",
+    ];
+    let mut tried = 0usize;
+    let mut built = 0usize;
+    let mut panics = Vec::new();
+    for (name, _, _) in case::BUILTIN {
+        let src: Source = case::source(name).unwrap();
+        let base = case::load(&src, &[]).unwrap();
+        // A coarse spacing keeps each build short; the keys and their checks are the same.
+        let coarse = format!("dp={}", base.dp * 4.0);
+        let table: toml::Value = case::to_toml(&base).parse().unwrap();
+        let mut keys = Vec::new();
+        leaves("", &table, &mut keys);
+        for key in keys.iter().filter(|k| k.as_str() != "dp") {
+            for val in values {
+                let sets = vec![coarse.clone(), format!("{key}={val}")];
+                tried += 1;
+                let r = std::panic::catch_unwind(|| {
+                    if let Ok(c) = case::load(&src, &sets) {
+                        // A valid case whose particle count is within the limits is built.
+                        setup::build(&c).is_ok()
+                    } else {
+                        false
+                    }
+                });
+                match r {
+                    Ok(true) => built += 1,
+                    Ok(false) => {}
+                    Err(_) => panics.push(format!("{name}: --set {key}={val}")),
+                }
+            }
+        }
+    }
+    eprintln!(
+        "{tried} settings tried, {built} built, {} panicked",
+        panics.len()
+    );
+    assert!(panics.is_empty(), "panics: {panics:#?}");
+}
