@@ -1001,6 +1001,22 @@ fn key_error(path: &str, message: &str) -> String {
     let missing = message
         .strip_prefix("missing field `")
         .and_then(|m| m.strip_suffix('`'));
+    // serde names a tagged enum by its Rust type; the user writes a table with its tag key
+    // (`shape = ...` for fluid shapes and walls, `kind = ...` for skirt segments and gauges).
+    let tagged = message.find(", expected internally tagged enum ");
+    let message = match tagged {
+        Some(i) => {
+            let ty = &message[i + ", expected internally tagged enum ".len()..];
+            let tag = if ty.contains("Shape") {
+                "shape"
+            } else {
+                "kind"
+            };
+            format!("{}, expected a table with a `{tag}` key", &message[..i])
+        }
+        None => message.to_string(),
+    };
+    let message = message.as_str();
     match (path, missing) {
         (".", Some(f)) => format!("key `{f}` is missing (it has no default)"),
         (p, Some(f)) => format!("key `{p}.{f}` is missing (it has no default)"),
@@ -1804,6 +1820,13 @@ mod tests {
         assert_eq!(e, "my.toml: key `time.end` is missing (it has no default)");
         assert_eq!(key_error("dp", "invalid type"), "key `dp`: invalid type");
         assert_eq!(key_error(".", "something else"), "something else");
+        assert_eq!(
+            key_error(
+                "geometry.wall[0]",
+                "invalid type: integer `3`, expected internally tagged enum WallShape"
+            ),
+            "key `geometry.wall[0]`: invalid type: integer `3`, expected a table with a `shape` key"
+        );
     }
 
     /// `--set` overrides are appended to the description, survive the run folder's
