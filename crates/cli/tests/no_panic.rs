@@ -71,3 +71,43 @@ fn no_setting_of_a_builtin_case_makes_it_panic() {
     );
     assert!(panics.is_empty(), "panics: {panics:#?}");
 }
+
+/// The same for the built-in sweep files: every leaf key set to the same wrong values, the
+/// sweep read and each of its cells' cases made (not built: that is the test above).
+#[test]
+fn no_setting_of_a_builtin_sweep_makes_it_panic() {
+    let values = ["0", "-1", "1e300", "nan", "\"text\"", "\"Z\"", "true", "[]"];
+    let dir = std::env::temp_dir().join(format!("boomsph-no-panic-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut panics = Vec::new();
+    let mut tried = 0usize;
+    for (name, text) in boomsph::sweep::BUILTIN_SWEEPS {
+        let table: toml::Value = text.parse().unwrap();
+        let mut keys = Vec::new();
+        leaves("", &table, &mut keys);
+        for key in &keys {
+            for val in values {
+                let mut t = table.as_table().unwrap().clone();
+                if case::apply_set(&mut t, &format!("{key}={val}")).is_err() {
+                    continue;
+                }
+                let path = dir.join("sweep.toml");
+                std::fs::write(&path, toml::to_string(&t).unwrap()).unwrap();
+                tried += 1;
+                let r = std::panic::catch_unwind(|| {
+                    if let Ok(s) = boomsph::sweep::load(path.to_str().unwrap()) {
+                        for c in boomsph::sweep::cells(&s) {
+                            let _ = boomsph::sweep::cell_case(&s, &c, &[]);
+                        }
+                    }
+                });
+                if r.is_err() {
+                    panics.push(format!("{name}: {key}={val}"));
+                }
+            }
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    eprintln!("{tried} sweep settings tried, {} panicked", panics.len());
+    assert!(tried > 50 && panics.is_empty(), "panics: {panics:#?}");
+}
