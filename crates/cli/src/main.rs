@@ -195,9 +195,20 @@ fn run_variant(
         quiet,
         resume: false,
         interrupt: Some(interrupt_flag()),
+        log_every: progress_lines(quiet, "run"),
     };
     pool(threads)?.install(|| run(&c, &opts))?;
     Ok(())
+}
+
+/// Seconds between progress lines of a run whose stderr is not a terminal.
+const LOG_PROGRESS_S: f64 = 60.0;
+
+/// Plain progress lines for a run that is not quiet and whose stderr is a file or pipe (the
+/// progress bar draws only on a terminal).
+fn progress_lines(quiet: bool, label: &str) -> Option<(String, f64)> {
+    use std::io::IsTerminal;
+    (!quiet && !std::io::stderr().is_terminal()).then(|| (label.to_string(), LOG_PROGRESS_S))
 }
 
 fn interrupt_flag() -> Arc<AtomicBool> {
@@ -255,6 +266,7 @@ fn real_main(cli: Cli) -> Result<()> {
                 quiet,
                 resume,
                 interrupt: Some(interrupt_flag()),
+                log_every: progress_lines(quiet, &c.name),
             };
             let rep = pool(threads)?.install(|| run(&c, &opts))?;
             let s = &rep.summary;
@@ -886,6 +898,7 @@ fn real_main(cli: Cli) -> Result<()> {
                 quiet,
                 resume: false,
                 interrupt: Some(interrupt_flag()),
+                log_every: progress_lines(quiet, &c.name),
             };
             if which == "poiseuille" {
                 let times = [0.0225, 0.045, 0.1125, c.time.end];

@@ -26,6 +26,45 @@ pub struct RunOptions {
     pub resume: bool,
     /// Set when the user presses Ctrl-C: the run checkpoints and stops.
     pub interrupt: Option<Arc<AtomicBool>>,
+    /// Progress as plain lines on stderr, `(label, seconds between lines)`: for a run whose
+    /// stderr is a log file rather than a terminal (`nohup`, a sweep's runs), where the progress
+    /// bar draws nothing.
+    pub log_every: Option<(String, f64)>,
+}
+
+impl RunOptions {
+    /// Options for a run into `out` with no Ctrl-C flag and no progress lines.
+    pub fn new(out: PathBuf, quiet: bool, resume: bool) -> Self {
+        RunOptions {
+            out,
+            quiet,
+            resume,
+            interrupt: None,
+            log_every: None,
+        }
+    }
+}
+
+/// One progress line: where the run is, how fast it goes, and the time left at that pace
+/// (simulated time per wall-clock second since the loop started).
+pub fn progress_line(label: &str, t: f64, end: f64, t_start: f64, steps: u64, wall: f64) -> String {
+    let pace = (t - t_start) / wall.max(1e-9);
+    let left = if pace > 0.0 {
+        let s = (end - t) / pace;
+        if s >= 5400.0 {
+            format!("about {:.1} h left", s / 3600.0)
+        } else if s < 120.0 {
+            format!("about {s:.0} s left")
+        } else {
+            format!("about {:.0} min left", (s / 60.0).ceil())
+        }
+    } else {
+        "time left not known yet".to_string()
+    };
+    format!(
+        "{label}: t = {t:.2} of {end} s ({:.0}%), step {steps}, {left}",
+        100.0 * t / end.max(1e-12)
+    )
 }
 
 /// What a finished run reports.
@@ -528,6 +567,8 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
         b
     };
     let mut last_draw = Instant::now();
+    let mut last_line = Instant::now();
+    let t_start = solver.time();
     let loop_start = Instant::now();
     let mut status = "finished".to_string();
     let mut error: Option<String> = None;
@@ -558,6 +599,22 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
                 &mut meta,
                 wall_before + wall0.elapsed().as_secs_f64(),
             )?;
+        }
+        if let Some((label, every)) = &opts.log_every {
+            if last_line.elapsed().as_secs_f64() >= *every {
+                last_line = Instant::now();
+                eprintln!(
+                    "{}",
+                    progress_line(
+                        label,
+                        solver.time(),
+                        end,
+                        t_start,
+                        solver.steps(),
+                        loop_start.elapsed().as_secs_f64()
+                    )
+                );
+            }
         }
         if last_draw.elapsed().as_millis() > 200 {
             last_draw = Instant::now();
@@ -696,4 +753,26 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
         bail!("interrupted at t = {:.4} s", solver.time());
     }
     Ok(RunReport { summary })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::progress_line;
+
+    /// A progress line gives the time, the share done and the time left at the pace so far:
+    /// 10 s of a 30 s run done in 600 s of wall time (from 0) leaves 1200 s, 20 min.
+    #[test]
+    fn progress_lines_say_how_far_and_how_long() {
+        assert_eq!(
+            progress_line("B-light", 10.0, 30.0, 0.0, 4321, 600.0),
+            "B-light: t = 10.00 of 30 s (33%), step 4321, about 20 min left"
+        );
+        // A resumed run's pace counts from where it resumed; hours past 90 minutes.
+        assert_eq!(
+            progress_line("r", 21.0, 30.0, 20.0, 9, 1200.0),
+            "r: t = 21.00 of 30 s (70%), step 9, about 3.0 h left"
+        );
+        assert!(progress_line("r", 0.0, 30.0, 0.0, 0, 0.0).ends_with("time left not known yet"));
+        assert!(progress_line("r", 29.0, 30.0, 0.0, 0, 290.0).ends_with("about 10 s left"));
+    }
 }

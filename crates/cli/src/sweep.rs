@@ -231,6 +231,9 @@ fn resumable(dir: &Path, c: &Case) -> bool {
         && case::load_run_case(dir).is_ok_and(|old| case::same_run(&old, c, true))
 }
 
+/// Seconds between a sweep run's progress lines on stderr.
+pub const SWEEP_PROGRESS_S: f64 = 300.0;
+
 /// Options of `boomsph sweep`.
 pub struct SweepOptions {
     /// Output folder.
@@ -305,6 +308,7 @@ pub fn sweep(s: &Sweep, opts: &SweepOptions) -> Result<String> {
                         quiet: true,
                         resume,
                         interrupt: opts.interrupt.clone(),
+                        log_every: Some((cell.label(), SWEEP_PROGRESS_S)),
                     };
                     let t0 = std::time::Instant::now();
                     match pool.install(|| run(c, &ro)) {

@@ -24,12 +24,7 @@ pub fn run_case(c: &Case, dir: &Path, threads: usize, resume: bool) -> serde_jso
         .num_threads(threads)
         .build()
         .unwrap();
-    let opts = RunOptions {
-        out: dir.to_path_buf(),
-        quiet: true,
-        resume,
-        interrupt: None,
-    };
+    let opts = RunOptions::new(dir.to_path_buf(), true, resume);
     pool.install(|| run(c, &opts)).unwrap().summary
 }
 
