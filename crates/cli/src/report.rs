@@ -8,13 +8,14 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// A CSV file as named columns of numbers.
-struct Table {
+pub(crate) struct Table {
     head: Vec<String>,
     rows: Vec<Vec<f64>>,
 }
 
 impl Table {
-    fn read(path: &Path) -> Result<Table> {
+    /// Reads a CSV file with a header line.
+    pub(crate) fn read(path: &Path) -> Result<Table> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read {}", path.display()))?;
         let head = text
@@ -31,7 +32,9 @@ impl Table {
         let k = self.head.iter().position(|h| h == name)?;
         Some(self.rows.iter().map(|r| r[k]).collect())
     }
-    fn series(
+    /// Column `y` against column `x` as a plot series, (y - offset) scale; None when either
+    /// column is missing.
+    pub(crate) fn series(
         &self,
         x: &str,
         y: &str,

@@ -619,10 +619,85 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
                 }
                 let _ = writeln!(md);
             }
+            md.push_str(&comparison_figures(s, all, out, speed, waves)?);
         }
     }
     md.push_str(&claims(s, all, &outcomes, cases));
     crate::output::write_atomic(&out.join("table.md"), md.as_bytes())?;
+    Ok(md)
+}
+
+/// Figures that compare the booms of one (speed, waves) group, one pair per oil: retention
+/// length and escaped oil over time, one line per boom, from each run's oil.csv (runs not
+/// started are left out), in `out/figures/`; returns the Markdown that shows them.
+fn comparison_figures(
+    s: &Sweep,
+    all: &[Cell],
+    out: &Path,
+    speed: f64,
+    waves: bool,
+) -> Result<String> {
+    let mut md = String::new();
+    let dir = out.join("figures");
+    for oil in &s.oils {
+        let runs: Vec<(usize, &Cell)> = all
+            .iter()
+            .filter(|c| &c.oil == oil && c.speed == speed && c.waves == waves)
+            .filter(|c| out.join(c.label()).join("oil.csv").exists())
+            .enumerate()
+            .collect();
+        if runs.is_empty() {
+            continue;
+        }
+        std::fs::create_dir_all(&dir)
+            .with_context(|| format!("cannot create {}", dir.display()))?;
+        let group = format!("{oil}-{speed:.2}-{}", if waves { "waves" } else { "calm" });
+        let when = format!(
+            "{oil}, {speed:.2} m/s, {}",
+            if waves { "waves" } else { "calm water" }
+        );
+        for (what, column, ylabel, scale, name) in [
+            (
+                "Retention length",
+                "retention_length_m",
+                "retention length (m)",
+                1.0,
+                "retention",
+            ),
+            (
+                "Oil escaped behind the boom (under or over)",
+                "escaped_fraction",
+                "% of the oil's mass",
+                100.0,
+                "escaped",
+            ),
+        ] {
+            let mut series = Vec::new();
+            for (i, c) in &runs {
+                let t = crate::report::Table::read(&out.join(c.label()).join("oil.csv"))?;
+                if let Some(x) = t.series(
+                    "time_s",
+                    column,
+                    &format!("boom {}", c.boom),
+                    *i % 6,
+                    scale,
+                    0.0,
+                ) {
+                    series.push(x);
+                }
+            }
+            let file = format!("{name}-{group}.png");
+            crate::plot::line_plot(
+                &dir.join(&file),
+                &format!("{what}, {when}"),
+                "time (s)",
+                ylabel,
+                &series,
+                true,
+            )?;
+            let _ = writeln!(md, "![{what}, {when}](figures/{file})\n");
+        }
+    }
     Ok(md)
 }
 

@@ -156,6 +156,14 @@ fn sweep_runs_the_matrix_once_and_tabulates_it() {
             && md.contains("not resolved (within dp = 0.05 m); late means "),
         "{md}"
     );
+    // The booms compared in figures, one pair per oil, linked from table.md.
+    for f in [
+        "retention-heavy-oil-0.30-calm.png",
+        "escaped-heavy-oil-0.30-calm.png",
+    ] {
+        assert!(dir.join("sw/figures").join(f).exists(), "{f}");
+        assert!(md.contains(&format!("(figures/{f})")), "{md}");
+    }
     // Again: nothing is run a second time.
     let again = boomsph(&["sweep", "s.toml", "--out", "sw"], &dir);
     assert_eq!(again.matches("finished before, kept").count(), 2, "{again}");
