@@ -111,9 +111,10 @@ enum Cmd {
         #[arg(long)]
         no_gif: bool,
     },
-    /// Plots of a run's metrics over time and a short Markdown summary (RUN/report.md).
+    /// Plots of a run's metrics over time and a short Markdown summary (RUN/report.md); given a
+    /// sweep's folder, the same for each of its runs.
     Report {
-        /// Run folder.
+        /// Run folder, or a sweep's folder (a report for each of its runs).
         run: PathBuf,
     },
     /// Run a validation case and compare it with its reference (dam-break, still-water, poiseuille,
@@ -331,9 +332,23 @@ fn real_main(cli: Cli) -> Result<()> {
             println!("frames in {}", dir.display());
         }
         Cmd::Report { run } => {
-            let md = boomsph::report::report(&run)?;
-            print!("{md}");
-            println!("written to {}", run.join("report.md").display());
+            let runs = boomsph::report::runs_in_sweep(&run);
+            if runs.is_empty() {
+                let md = boomsph::report::report(&run)?;
+                print!("{md}");
+                println!("written to {}", run.join("report.md").display());
+            } else {
+                // A sweep's folder: one report per run in it, and where each went.
+                for r in &runs {
+                    boomsph::report::report(r)?;
+                    println!("written to {}", r.join("report.md").display());
+                }
+                println!(
+                    "{} runs reported; the sweep's comparison is {}",
+                    runs.len(),
+                    run.join("table.md").display()
+                );
+            }
         }
         Cmd::Show { case, sets } => {
             let c = load(&case, &sets)?;

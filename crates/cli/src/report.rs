@@ -58,6 +58,23 @@ impl Table {
     }
 }
 
+/// The run folders of a sweep's folder (its subfolders holding a summary.json, in name
+/// order); empty for a run folder (one with its own summary.json) or anything else.
+pub fn runs_in_sweep(dir: &Path) -> Vec<PathBuf> {
+    if dir.join("summary.json").exists() {
+        return Vec::new();
+    }
+    let mut runs: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.join("summary.json").exists())
+                .collect()
+        })
+        .unwrap_or_default();
+    runs.sort();
+    runs
+}
+
 /// The boom's motion and tow load over a time window, from a run's bodies.csv.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoomMotion {

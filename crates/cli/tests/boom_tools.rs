@@ -164,6 +164,10 @@ fn sweep_runs_the_matrix_once_and_tabulates_it() {
         assert!(dir.join("sw/figures").join(f).exists(), "{f}");
         assert!(md.contains(&format!("(figures/{f})")), "{md}");
     }
+    // `report` on the sweep's folder reports each run.
+    let rep = boomsph(&["report", "sw"], &dir);
+    assert!(rep.contains("2 runs reported"), "{rep}");
+    assert!(dir.join("sw/A-heavy-oil-0.30-calm/report.md").exists());
     // Again: nothing is run a second time.
     let again = boomsph(&["sweep", "s.toml", "--out", "sw"], &dir);
     assert_eq!(again.matches("finished before, kept").count(), 2, "{again}");
