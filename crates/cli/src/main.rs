@@ -321,6 +321,15 @@ fn real_main(cli: Cli) -> Result<()> {
             out,
             no_gif,
         } => {
+            let runs = boomsph::report::runs_in_sweep(&run);
+            if let Some(first) = runs.first() {
+                anyhow::bail!(
+                    "{} is a sweep's folder with {} runs: render one of them (for example `boomsph render {}`)",
+                    run.display(),
+                    runs.len(),
+                    first.display()
+                );
+            }
             let opts = boomsph::render::RenderOptions {
                 window,
                 width,
