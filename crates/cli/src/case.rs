@@ -6,73 +6,31 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::Path;
 
-/// The built-in cases: (name, one-line description, TOML text).
-pub const BUILTIN: &[(&str, &str, &str)] = &[
-    (
-        "boom",
-        "The paper's tank: boom C towed at 0.30 m/s into 0.01 m of heavy oil, waves H = 0.1 m, T = 2 s",
-        include_str!("../../../cases/boom.toml"),
-    ),
-    (
-        "boom-short",
-        "Boom C towed at 0.30 m/s into 0.05 m of heavy oil in a 5 m tank, dp = 0.05 m, 4 s",
-        include_str!("../../../cases/boom-short.toml"),
-    ),
+/// The built-in cases: (name, TOML text); each one's description is its TOML's `description`
+/// ([`builtin_description`]).
+pub const BUILTIN: &[(&str, &str)] = &[
+    ("boom", include_str!("../../../cases/boom.toml")),
+    ("boom-short", include_str!("../../../cases/boom-short.toml")),
     (
         "still-water",
-        "1 m of water at rest in a 1 m wide tank, DBC walls, 2 s: hydrostatic pressure check",
         include_str!("../../../cases/still-water.toml"),
     ),
-    (
-        "dam-break",
-        "Dam break, column 0.25 m wide and 0.5 m high, tank 1 m long (Martin & Moyce 1952)",
-        include_str!("../../../cases/dam-break.toml"),
-    ),
-    (
-        "corner",
-        "Still water over a 45-degree slope and a step, mDBC walls: pressure at the corners",
-        include_str!("../../../cases/corner.toml"),
-    ),
-    (
-        "poiseuille",
-        "Transient Poiseuille flow between plates 1 mm apart, periodic in x (Morris et al. 1997)",
-        include_str!("../../../cases/poiseuille.toml"),
-    ),
-    (
-        "oil-layer",
-        "0.1 m of light oil over 0.9 m of water at rest in a closed 1 m tank, mDBC, 3 s",
-        include_str!("../../../cases/oil-layer.toml"),
-    ),
+    ("dam-break", include_str!("../../../cases/dam-break.toml")),
+    ("corner", include_str!("../../../cases/corner.toml")),
+    ("poiseuille", include_str!("../../../cases/poiseuille.toml")),
+    ("oil-layer", include_str!("../../../cases/oil-layer.toml")),
     (
         "lock-exchange",
-        "Lock exchange, water against a 950 kg/m3 liquid in a closed channel 2.4 x 0.2 m",
         include_str!("../../../cases/lock-exchange.toml"),
     ),
-    (
-        "channel",
-        "Bingham channel flow between plates 1 mm apart, periodic in x: a plug of half the gap",
-        include_str!("../../../cases/channel.toml"),
-    ),
-    (
-        "waves",
-        "Lab flume 0.5 m deep, piston waves H = 0.05 m, T = 1.5 s, damping zone at the far end",
-        include_str!("../../../cases/waves.toml"),
-    ),
+    ("channel", include_str!("../../../cases/channel.toml")),
+    ("waves", include_str!("../../../cases/waves.toml")),
     (
         "floating-box",
-        "A 0.3 x 0.2 m box of density 500 released 0.05 m above its draft in 0.5 m of water",
         include_str!("../../../cases/floating-box.toml"),
     ),
-    (
-        "towed-box",
-        "A 0.3 x 0.2 m box of density 500 towed at 0.3 m/s in 1 m of water, periodic in x",
-        include_str!("../../../cases/towed-box.toml"),
-    ),
-    (
-        "bench",
-        "The benchmark dam break: column 1 x 2 m, tank 4 x 3 m, dp = 0.004 (125,000 fluid particles)",
-        include_str!("../../../cases/bench.toml"),
-    ),
+    ("towed-box", include_str!("../../../cases/towed-box.toml")),
+    ("bench", include_str!("../../../cases/bench.toml")),
 ];
 
 /// A whole case, every setting with its default.
@@ -884,7 +842,7 @@ pub struct Source {
 
 /// Finds a case by built-in name or file path.
 pub fn source(spec: &str) -> Result<Source> {
-    if let Some((name, _, text)) = BUILTIN.iter().find(|(n, _, _)| *n == spec) {
+    if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == spec) {
         return Ok(Source {
             label: format!("built-in case `{name}`"),
             text: text.to_string(),
@@ -892,7 +850,7 @@ pub fn source(spec: &str) -> Result<Source> {
     }
     let path = Path::new(spec);
     if !path.exists() {
-        let names: Vec<&str> = BUILTIN.iter().map(|(n, _, _)| *n).collect();
+        let names: Vec<&str> = BUILTIN.iter().map(|(n, _)| *n).collect();
         bail!(
             "`{spec}` is neither a built-in case ({}) nor an existing file",
             names.join(", ")
@@ -903,6 +861,18 @@ pub fn source(spec: &str) -> Result<Source> {
         label: spec.to_string(),
         text,
     })
+}
+
+/// The `description` of a built-in case's TOML text (what `boomsph cases` lists).
+pub fn builtin_description(text: &str) -> String {
+    text.parse::<toml::Table>()
+        .ok()
+        .and_then(|t| {
+            t.get("description")
+                .and_then(|d| d.as_str())
+                .map(str::to_string)
+        })
+        .unwrap_or_default()
 }
 
 /// Reads the `case.toml` of a run folder (every default filled in, as the run wrote it).
@@ -1827,6 +1797,17 @@ mod tests {
             ),
             "key `geometry.wall[0]`: invalid type: integer `3`, expected a table with a `shape` key"
         );
+    }
+
+    /// `boomsph cases` lists each built-in case's own description (one source, so the list
+    /// cannot drift from the files, as it had for five of them), and every one has one.
+    #[test]
+    fn every_builtin_case_describes_itself() {
+        for (name, text) in BUILTIN {
+            let d = builtin_description(text);
+            assert!(!d.is_empty(), "{name}");
+            assert_eq!(load(&source(name).unwrap(), &[]).unwrap().description, d);
+        }
     }
 
     /// `--set` overrides are appended to the description, survive the run folder's

@@ -593,7 +593,8 @@ fn real_main(cli: Cli) -> Result<()> {
             println!("ok");
         }
         Cmd::Cases => {
-            for (name, desc, _) in BUILTIN {
+            for (name, text) in BUILTIN {
+                let desc = case::builtin_description(text);
                 println!("{name:14} {desc}");
             }
         }

@@ -1727,7 +1727,7 @@ mod tests {
     /// `show` prints a case that reads back to the same case.
     #[test]
     fn shown_case_reads_back_identically() {
-        for (name, _, _) in crate::case::BUILTIN {
+        for (name, _) in crate::case::BUILTIN {
             let c = crate::case::load(&crate::case::source(name).unwrap(), &[]).unwrap();
             let text = crate::case::to_toml(&c);
             assert_eq!(case(&text), c, "{name}");

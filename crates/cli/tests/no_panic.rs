@@ -37,7 +37,7 @@ fn no_setting_of_a_builtin_case_makes_it_panic() {
     let mut tried = 0usize;
     let mut built = 0usize;
     let mut panics = Vec::new();
-    for (name, _, _) in case::BUILTIN {
+    for (name, _) in case::BUILTIN {
         let src: Source = case::source(name).unwrap();
         let base = case::load(&src, &[]).unwrap();
         // A coarse spacing keeps each build short; the keys and their checks are the same.
