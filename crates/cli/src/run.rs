@@ -78,6 +78,9 @@ pub struct RunReport {
 /// (`settled_mass`); "case" otherwise.
 pub const MASS_FROM_SETTLING: &str = "settling";
 
+/// `mass_from` in summary.json for a body whose mass is the case's (given, or from its shape).
+pub const MASS_FROM_CASE: &str = "case";
+
 /// Column names of gauges.csv (with units).
 pub fn gauge_header(case: &Case) -> String {
     let mut h = String::from("time_s");
@@ -682,7 +685,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
             json!({
                 "particles": d.local.len(),
                 "mass_kg_per_m": d.mass,
-                "mass_from": if case_mass.is_some() { MASS_FROM_SETTLING } else { "case" },
+                "mass_from": if case_mass.is_some() { MASS_FROM_SETTLING } else { MASS_FROM_CASE },
                 "case_mass_kg_per_m": case_mass.unwrap_or(d.mass),
                 "inertia_kg_m2_per_m": d.inertia,
                 "initial_center_m": [d.center0.x, d.center0.y],
