@@ -232,6 +232,20 @@ pub fn prescribed_contacts(c: &Case, bodies: &[BodyDef], p: &Particles, end: Rea
             h
         })
         .collect();
+    // Each solid's bounding box (m): a displaced pair whose boxes are more than dp apart
+    // cannot touch, and its particles are not searched.
+    let boxes: Vec<(Vector, Vector)> = pts
+        .iter()
+        .map(|v| {
+            v.iter().fold(
+                (
+                    Vector::splat(Real::INFINITY),
+                    Vector::splat(Real::NEG_INFINITY),
+                ),
+                |(lo, hi), q| (lo.min(*q), hi.max(*q)),
+            )
+        })
+        .collect();
     // Every contact: (time, moving body's object, other object, where).
     let mut hits: Vec<(Real, usize, usize, Vector)> = Vec::new();
     for (k, b) in bodies.iter().enumerate() {
@@ -243,6 +257,11 @@ pub fn prescribed_contacts(c: &Case, bodies: &[BodyDef], p: &Particles, end: Rea
             let kj = body_of(oj);
             let touch = |t: Real| {
                 let d = shift(Some(k), t) - shift(kj, t);
+                let ((alo, ahi), (blo, bhi)) = (boxes[ob], boxes[oj]);
+                let apart = (alo + d - bhi).max(blo - (ahi + d));
+                if apart.x > dp || apart.y > dp {
+                    return None;
+                }
                 pts[ob].iter().find_map(|q| {
                     hashes[oj]
                         .near(*q + d, 0.75 * dp)

@@ -38,16 +38,24 @@ fn no_setting_of_a_builtin_case_makes_it_panic() {
     let mut built = 0usize;
     let mut panics = Vec::new();
     for (name, _) in case::BUILTIN {
+        let t0 = std::time::Instant::now();
+        let built_before = built;
         let src: Source = case::source(name).unwrap();
         let base = case::load(&src, &[]).unwrap();
-        // A coarse spacing keeps each build short; the keys and their checks are the same.
-        let coarse = format!("dp={}", base.dp * 4.0);
+        // A spacing coarse enough for about 5,000 particles keeps each build short (the keys and
+        // their checks are the same), and 5 relaxation sweeps instead of the case's (the boom
+        // case's 200 cost a second a build), except where those are the key under test.
+        let factor = (setup::estimate_particles(&base) / 5000.0).sqrt().max(1.0);
+        let coarse = format!("dp={}", base.dp * factor);
         let table: toml::Value = case::to_toml(&base).parse().unwrap();
         let mut keys = Vec::new();
         leaves("", &table, &mut keys);
         for key in keys.iter().filter(|k| k.as_str() != "dp") {
             for val in values {
-                let sets = vec![coarse.clone(), format!("{key}={val}")];
+                let mut sets = vec![coarse.clone(), format!("{key}={val}")];
+                if key != "geometry.relax" && base.geometry.relax > 5 {
+                    sets.insert(1, "geometry.relax=5".to_string());
+                }
                 tried += 1;
                 let r = std::panic::catch_unwind(|| {
                     if let Ok(c) = case::load(&src, &sets) {
@@ -64,6 +72,12 @@ fn no_setting_of_a_builtin_case_makes_it_panic() {
                 }
             }
         }
+        eprintln!(
+            "{name}: {} keys, {} built, {:.1} s",
+            keys.len(),
+            built - built_before,
+            t0.elapsed().as_secs_f64()
+        );
     }
     eprintln!(
         "{tried} settings tried, {built} built, {} panicked",
