@@ -579,8 +579,12 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
                             })
                             .expect("cell");
                         let (o, r) = (&outcomes[k], find_ref(&all[k]));
+                        // A run that did not finish (interrupted, or stopped unstable) shows how
+                        // far it got, not its metrics at that time, which are no result.
                         let ours = if o.status == "not run" {
                             "not run".to_string()
+                        } else if o.status != "finished" {
+                            format!("{} at {:.1} s", o.status, o.t_end)
                         } else {
                             match row_of {
                                 Metric::Retention | Metric::RetentionScaled => opt(o.retention, 3),

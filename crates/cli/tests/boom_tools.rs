@@ -171,6 +171,15 @@ fn sweep_runs_the_matrix_once_and_tabulates_it() {
     // Again: nothing is run a second time.
     let again = boomsph(&["sweep", "s.toml", "--out", "sw"], &dir);
     assert_eq!(again.matches("finished before, kept").count(), 2, "{again}");
+    // A run that did not finish shows how far it got in table.md, not its metrics.
+    let sj = dir.join("sw/A-heavy-oil-0.30-calm/summary.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&sj).unwrap()).unwrap();
+    v["status"] = "interrupted".into();
+    std::fs::write(&sj, v.to_string()).unwrap();
+    boomsph(&["sweep", "s.toml", "--out", "sw", "--existing"], &dir);
+    let md = std::fs::read_to_string(dir.join("sw/table.md")).unwrap();
+    assert!(md.contains("| heavy-oil | interrupted at 0.2 s |"), "{md}");
 }
 
 /// A boom run stopped and resumed writes the same oil.csv and slick.csv as one run straight
