@@ -432,12 +432,23 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
                     case.time.settle
                 );
             }
-            let (n, loads) = s.settle(case.time.settle).map_err(|e| {
+            let stop = || {
+                opts.interrupt
+                    .as_ref()
+                    .is_some_and(|f| f.load(Ordering::Relaxed))
+            };
+            let Some((n, loads)) = s.settle_unless(case.time.settle, &stop).map_err(|e| {
                 anyhow!(
                     "settling (time.settle = {} s) failed: {e}",
                     case.time.settle
                 )
-            })?;
+            })?
+            else {
+                bail!(
+                    "interrupted while settling (time.settle = {} s, before the run's first output): nothing to resume; start the run again",
+                    case.time.settle
+                );
+            };
             if !opts.quiet {
                 eprintln!("settled in {n} steps");
             }

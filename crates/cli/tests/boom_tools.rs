@@ -218,3 +218,21 @@ fn resumed_boom_run_writes_the_same_oil_rows() {
         assert_eq!(a, b, "{f}");
     }
 }
+
+/// Ctrl-C while a run settles (before its first output) stops it there, with a message that
+/// says nothing can be resumed, instead of running the settling to its end first (1 s of
+/// physics: minutes at the paper's resolution).
+#[test]
+fn an_interrupt_stops_the_settling() {
+    use std::sync::atomic::AtomicBool;
+    use std::sync::Arc;
+    let c = common::builtin("boom-short", &["time.settle=0.5", "time.end=0.2"]);
+    let dir = common::run_dir("boom_settle_interrupt");
+    let mut opts = boomsph::run::RunOptions::new(dir.clone(), true, false);
+    opts.interrupt = Some(Arc::new(AtomicBool::new(true)));
+    // The flag is set before the first step: the settling returns at once, and only it
+    // gives this message.
+    let e = boomsph::run::run(&c, &opts).unwrap_err().to_string();
+    assert!(e.contains("interrupted while settling"), "{e}");
+    assert!(!dir.join("checkpoint/state.bin").exists());
+}

@@ -450,6 +450,18 @@ impl Solver {
     /// ([`SETTLE_LOAD_WINDOW`]), with the time-step as weight: the load the discrete fluid puts
     /// on the body held still (N/m, and N m/m about its centre of mass).
     pub fn settle(&mut self, duration: Real) -> Result<(u64, Vec<Load>), SolverError> {
+        self.settle_unless(duration, &|| false)
+            .map(|r| r.expect("never stopped"))
+    }
+
+    /// [`Solver::settle`], asking `stop` before each step: when it says true the settling ends
+    /// there and `Ok(None)` is returned, the bodies' degrees of freedom restored but the fluid
+    /// left as it was (a run stopped by its user while settling starts again from its case).
+    pub fn settle_unless(
+        &mut self,
+        duration: Real,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<Option<(u64, Vec<Load>)>, SolverError> {
         let tau = duration / SETTLE_TIME_CONSTANTS;
         let t_start = self.time;
         // Each DOF held at its value at the start: a free or locked one where it is, a
@@ -469,8 +481,13 @@ impl Solver {
         let mut sum = vec![Load::default(); self.bodies.len()];
         let mut weight = 0.0;
         let mut n = 0;
+        let mut stopped = false;
         let result = loop {
             if self.time - t_start >= duration - 1e-12 {
+                break Ok(());
+            }
+            if stop() {
+                stopped = true;
                 break Ok(());
             }
             let dt = match self.step() {
@@ -497,6 +514,9 @@ impl Solver {
         }
         self.loaded = config_loaded(&self.config.bodies);
         result?;
+        if stopped {
+            return Ok(None);
+        }
         let nb = self.particles.n_bound;
         self.particles.vel[nb..].fill(Vector::ZERO);
         self.time = t_start;
@@ -511,7 +531,7 @@ impl Solver {
                 s.moment /= weight;
             }
         }
-        Ok((n, sum))
+        Ok(Some((n, sum)))
     }
 
     /// Sets body `b`'s mass (kg/m) and moment of inertia about its centre of mass (kg m^2/m),
