@@ -437,7 +437,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
                     .as_ref()
                     .is_some_and(|f| f.load(Ordering::Relaxed))
             };
-            let Some((n, loads)) = s.settle_unless(case.time.settle, &stop).map_err(|e| {
+            let Some((n, loads)) = s.settle(case.time.settle, &stop).map_err(|e| {
                 anyhow!(
                     "settling (time.settle = {} s) failed: {e}",
                     case.time.settle

@@ -448,16 +448,11 @@ impl Solver {
     /// starts from there at rest or with its prescribed motion. Returns the number of steps taken
     /// and each body's fluid load averaged over the settling's last quarter
     /// ([`SETTLE_LOAD_WINDOW`]), with the time-step as weight: the load the discrete fluid puts
-    /// on the body held still (N/m, and N m/m about its centre of mass).
-    pub fn settle(&mut self, duration: Real) -> Result<(u64, Vec<Load>), SolverError> {
-        self.settle_unless(duration, &|| false)
-            .map(|r| r.expect("never stopped"))
-    }
-
-    /// [`Solver::settle`], asking `stop` before each step: when it says true the settling ends
-    /// there and `Ok(None)` is returned, the bodies' degrees of freedom restored but the fluid
-    /// left as it was (a run stopped by its user while settling starts again from its case).
-    pub fn settle_unless(
+    /// on the body held still (N/m, and N m/m about its centre of mass). `stop` is asked before
+    /// each step: when it says true the settling ends there and `Ok(None)` is returned, the
+    /// bodies' degrees of freedom restored but the fluid left as it was (a run stopped by its
+    /// user while settling starts again from its case).
+    pub fn settle(
         &mut self,
         duration: Real,
         stop: &dyn Fn() -> bool,
