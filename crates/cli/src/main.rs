@@ -197,6 +197,7 @@ fn run_variant(
         resume: false,
         interrupt: Some(interrupt_flag()),
         log_every: progress_lines(quiet, "run"),
+        max_steps: None,
     };
     pool(threads)?.install(|| run(&c, &opts))?;
     Ok(())
@@ -268,6 +269,7 @@ fn real_main(cli: Cli) -> Result<()> {
                 resume,
                 interrupt: Some(interrupt_flag()),
                 log_every: progress_lines(quiet, &c.name),
+                max_steps: None,
             };
             let rep = pool(threads)?.install(|| run(&c, &opts))?;
             let s = &rep.summary;
@@ -924,6 +926,7 @@ fn real_main(cli: Cli) -> Result<()> {
                 resume: false,
                 interrupt: Some(interrupt_flag()),
                 log_every: progress_lines(quiet, &c.name),
+                max_steps: None,
             };
             if which == "poiseuille" {
                 let times = [0.0225, 0.045, 0.1125, c.time.end];

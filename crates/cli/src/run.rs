@@ -30,6 +30,9 @@ pub struct RunOptions {
     /// stderr is a log file rather than a terminal (`nohup`, a sweep's runs), where the progress
     /// bar draws nothing.
     pub log_every: Option<(String, f64)>,
+    /// Stop as an interrupt does after this many time steps of the run (and after as many of
+    /// its settling, `time.settle`): for trying a case for a few steps, as the tests do.
+    pub max_steps: Option<u64>,
 }
 
 impl RunOptions {
@@ -41,6 +44,7 @@ impl RunOptions {
             resume,
             interrupt: None,
             log_every: None,
+            max_steps: None,
         }
     }
 }
@@ -432,10 +436,13 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
                     case.time.settle
                 );
             }
+            let calls = std::cell::Cell::new(0u64);
             let stop = || {
+                calls.set(calls.get() + 1);
                 opts.interrupt
                     .as_ref()
                     .is_some_and(|f| f.load(Ordering::Relaxed))
+                    || opts.max_steps.is_some_and(|m| calls.get() > m)
             };
             let Some((n, loads)) = s.settle(case.time.settle, &stop).map_err(|e| {
                 anyhow!(
@@ -592,6 +599,13 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
                 status = "interrupted".into();
                 break;
             }
+        }
+        if opts
+            .max_steps
+            .is_some_and(|m| solver.steps() - start_steps >= m)
+        {
+            status = "stopped".into();
+            break;
         }
         if let Err(e) = solver.step() {
             error = Some(e.to_string());
@@ -765,6 +779,13 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
     }
     if status == "interrupted" {
         bail!("interrupted at t = {:.4} s", solver.time());
+    }
+    if status == "stopped" {
+        bail!(
+            "stopped after {} steps (max_steps) at t = {:.4} s",
+            steps_this,
+            solver.time()
+        );
     }
     Ok(RunReport { summary })
 }

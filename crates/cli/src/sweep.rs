@@ -309,6 +309,7 @@ pub fn sweep(s: &Sweep, opts: &SweepOptions) -> Result<String> {
                         resume,
                         interrupt: opts.interrupt.clone(),
                         log_every: Some((cell.label(), SWEEP_PROGRESS_S)),
+                        max_steps: None,
                     };
                     let t0 = std::time::Instant::now();
                     match pool.install(|| run(c, &ro)) {

@@ -1,9 +1,11 @@
 //! No case input makes boomsph panic: every setting of every built-in case, one at a time,
-//! given values of the wrong sign, size and type, is either rejected with an error or built.
+//! given values of the wrong sign, size and type, is either rejected with an error or built and
+//! run for a few steps (output, metrics and checkpoint included).
 //! (The design's rule: "no input can make it panic"; errors.rs checks the messages of chosen
 //! bad inputs, this test sweeps all keys.)
 
 use boomsph::case::{self, Source};
+use boomsph::run::{self, RunOptions};
 use boomsph::setup;
 
 /// The leaf keys of a TOML value as `--set` paths (`a.b`, `list.0.x`).
@@ -34,12 +36,17 @@ fn no_setting_of_a_builtin_case_makes_it_panic() {
     let values = [
         "0", "-1", "1e300", "-1e300", "nan", "inf", "\"text\"", "true", "[]",
     ];
+    let dir = std::env::temp_dir().join(format!("boomsph-no-panic-run-{}", std::process::id()));
+    let mut opts = RunOptions::new(dir.clone(), true, false);
+    opts.max_steps = Some(STEPS);
     let mut tried = 0usize;
     let mut built = 0usize;
+    let mut stepped = 0usize;
     let mut panics = Vec::new();
     for (name, _) in case::BUILTIN {
         let t0 = std::time::Instant::now();
         let built_before = built;
+        let stepped_before = stepped;
         let src: Source = case::source(name).unwrap();
         let base = case::load(&src, &[]).unwrap();
         // A spacing coarse enough for about 5,000 particles keeps each build short (the keys and
@@ -56,35 +63,52 @@ fn no_setting_of_a_builtin_case_makes_it_panic() {
                 if key != "geometry.relax" && base.geometry.relax > 5 {
                     sets.insert(1, "geometry.relax=5".to_string());
                 }
+                // A settling of a few steps, so that what follows it (the settled masses) runs.
+                if key != "time.settle" && base.time.settle > 0.0 {
+                    sets.insert(1, "time.settle=0.001".to_string());
+                }
                 tried += 1;
                 let r = std::panic::catch_unwind(|| {
-                    if let Ok(c) = case::load(&src, &sets) {
-                        // A valid case whose particle count is within the limits is built.
-                        setup::build(&c).is_ok()
-                    } else {
-                        false
+                    let Ok(c) = case::load(&src, &sets) else {
+                        return (false, false);
+                    };
+                    // A valid case whose particle count is within the limits is built and
+                    // run for STEPS steps, which end it with "stopped after ...".
+                    if setup::build(&c).is_err() {
+                        return (false, false);
                     }
+                    let e = run::run(&c, &opts).err().map(|e| e.to_string());
+                    (true, e.is_some_and(|e| e.starts_with("stopped after")))
                 });
                 match r {
-                    Ok(true) => built += 1,
-                    Ok(false) => {}
+                    Ok((b, s)) => {
+                        built += b as usize;
+                        stepped += s as usize;
+                    }
                     Err(_) => panics.push(format!("{name}: --set {key}={val}")),
                 }
             }
         }
         eprintln!(
-            "{name}: {} keys, {} built, {:.1} s",
+            "{name}: {} keys, {} built, {} ran, {:.1} s",
             keys.len(),
             built - built_before,
+            stepped - stepped_before,
             t0.elapsed().as_secs_f64()
         );
     }
+    let _ = std::fs::remove_dir_all(&dir);
     eprintln!(
-        "{tried} settings tried, {built} built, {} panicked",
+        "{tried} settings tried, {built} built, {stepped} ran {STEPS} steps, {} panicked",
         panics.len()
     );
     assert!(panics.is_empty(), "panics: {panics:#?}");
+    // Most valid settings run: a run that fails at once for all of them would hide the steps.
+    assert!(stepped * 10 > built * 9, "{stepped} of {built} ran");
 }
+
+/// Time steps each valid setting is run for.
+const STEPS: u64 = 3;
 
 /// The same for the built-in sweep files: every leaf key set to the same wrong values, the
 /// sweep read and each of its cells' cases made (not built: that is the test above).
