@@ -247,14 +247,26 @@ x = 2.6
 }
 
 /// The prescribed x speed is exact after the ramp, the tow line pulls against the drag, and the
-/// free heave stays bounded: the `validate` set-up (12 m tank, coefh 1.75) with a 1 s ramp and
-/// 2 s. The 2% is checked at full resolution by `validate floating-box` (not met: the
-/// box squats 2-4 mm at the finest resolutions, docs/validation.md, section 14).
+/// free heave stays bounded: the `validate` set-up (coefh 1.75, 5 wall layers) with a 1 s ramp
+/// and 2 s, in a tank of half its 12 m (6.6 mm of heave and 14.6 N/m of tow force, against 6.0
+/// mm and 14.7 N/m in the 12 m tank, at about half the cost). The 2% is checked at full
+/// resolution by `validate floating-box` (docs/validation.md, section 14).
 #[test]
 fn towed_box_keeps_its_speed() {
     let c = variant(
         "towed",
-        &["time.end=2.0", "bodies.0.x={ tow = -0.3, ramp = 1.0 }"],
+        &[
+            "time.end=2.0",
+            "bodies.0.x={ tow = -0.3, ramp = 1.0 }",
+            // Half the tank, the box 3.5 m from its left wall: the long waves of the start
+            // (sqrt(g d) = 2.2 m/s) are not back from either wall within the 2 s.
+            "geometry.fluid.0.max=[6.0, 0.5]",
+            "geometry.wall.0.max=[6.0, 0.9]",
+            "bodies.0.min=[3.35, 0.4]",
+            "bodies.0.max=[3.65, 0.6]",
+            "gauges.0.x=1.5",
+            "gauges.1.x=5.0",
+        ],
     );
     let dir = common::run_dir("bodies_towed");
     common::run_case(&c, &dir, 2, false);
