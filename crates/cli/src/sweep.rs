@@ -196,8 +196,16 @@ pub fn cell_case(s: &Sweep, cell: &Cell, user_sets: &[String]) -> Result<Case> {
     sets.push(format!("boom.type={}", cell.boom));
     sets.push(format!("oil={}", cell.oil));
     sets.push(format!("boom.speed={}", cell.speed));
-    let mut c = case::load(&case::source(&s.case)?, &sets)
-        .with_context(|| format!("sweep run {}", cell.label()))?;
+    let mut c = case::load(&case::source(&s.case)?, &sets).with_context(|| {
+        format!(
+            "sweep `{}`, run {} (from its `booms`, `oils` and `speeds`: boom.type = {}, oil = {}, boom.speed = {})",
+            s.name,
+            cell.label(),
+            cell.boom,
+            cell.oil,
+            cell.speed
+        )
+    })?;
     if c.boom.is_none() {
         bail!(
             "sweep `{}`: case `{}` has no [boom] section",

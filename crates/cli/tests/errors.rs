@@ -398,6 +398,17 @@ fn bad_boom_settings_are_rejected_with_clear_messages() {
     let (code, out) = boomsph(&["sweep", "no-such-sweep"], &dir);
     assert_eq!(code, 1, "{out}");
     assert!(out.contains("paper-table3"), "{out}");
+    // A sweep file with a boom type that does not exist: the sweep, its list and the value.
+    std::fs::write(
+        dir.join("s.toml"),
+        "name = \"mine\"\nbooms = [\"A\", \"Q\"]\n",
+    )
+    .unwrap();
+    let (code, out) = boomsph(&["sweep", "s.toml", "--out", "sw"], &dir);
+    assert_eq!(code, 1, "{out}");
+    for part in ["sweep `mine`", "`booms`", "boom.type = Q", "\"A\", \"B\""] {
+        assert!(out.contains(part), "{part}: {out}");
+    }
     let (code, out) = boomsph(&["render", "no-such-run"], &dir);
     assert_eq!(code, 1, "{out}");
     assert!(out.contains("no-such-run"), "{out}");
