@@ -581,7 +581,14 @@ fn real_main(cli: Cli) -> Result<()> {
                 (c.time.end / c.time.output).floor() as u64 + 1,
                 c.time.output
             );
-            println!("estimated run time: {:.0} s with {threads} threads (rough; `boomsph bench` measures this machine)", est_s);
+            let about = if est_s >= 5400.0 {
+                format!(" (about {:.1} h)", est_s / 3600.0)
+            } else if est_s >= 120.0 {
+                format!(" (about {:.0} min)", est_s / 60.0)
+            } else {
+                String::new()
+            };
+            println!("estimated run time: {est_s:.0} s{about} with {threads} threads (rough; `boomsph bench` measures this machine)");
             println!(
                 "domain: x {}..{} m, z {}..{} m",
                 g4(cfg.domain.min.x),
