@@ -179,26 +179,23 @@ fn polygon_rows(region: &BodyRegion, dp: Real, rows: u32) -> Vec<Vector> {
 pub fn prescribed_contacts(c: &Case, bodies: &[BodyDef], p: &Particles, end: Real) -> Vec<String> {
     let dp = c.dp;
     let n_walls = c.geometry.wall.len();
-    let shift = |k: Option<usize>, t: Real| -> Vector {
+    // A body's prescribed (displacement, velocity) in x and z at t; a wall's are zero.
+    let motion = |k: Option<usize>, t: Real| -> (Vector, Vector) {
         let Some(b) = k.map(|k| &bodies[k]) else {
-            return Vector::ZERO;
+            return (Vector::ZERO, Vector::ZERO);
         };
         let at = |d: &Dof| match d {
-            Dof::Prescribed(m) => m.at(t).0,
-            _ => 0.0,
+            Dof::Prescribed(m) => {
+                let (x, v, _) = m.at(t);
+                (x, v)
+            }
+            _ => (0.0, 0.0),
         };
-        Vector::new(at(&b.dofs[0]), at(&b.dofs[1]))
+        let (x, z) = (at(&b.dofs[0]), at(&b.dofs[1]));
+        (Vector::new(x.0, z.0), Vector::new(x.1, z.1))
     };
-    let speed = |k: Option<usize>, t: Real| -> Real {
-        let Some(b) = k.map(|k| &bodies[k]) else {
-            return 0.0;
-        };
-        let at = |d: &Dof| match d {
-            Dof::Prescribed(m) => m.at(t).1,
-            _ => 0.0,
-        };
-        Vector::new(at(&b.dofs[0]), at(&b.dofs[1])).length()
-    };
+    let shift = |k: Option<usize>, t: Real| motion(k, t).0;
+    let speed = |k: Option<usize>, t: Real| motion(k, t).1.length();
     let moves = |b: &BodyDef| {
         b.dofs[..2].iter().any(|d| match d {
             Dof::Prescribed(m) => (0..=64).any(|i| m.at(end * i as Real / 64.0).0 != 0.0),
