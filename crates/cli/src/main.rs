@@ -111,8 +111,9 @@ enum Cmd {
         #[arg(long)]
         no_gif: bool,
     },
-    /// Plots of a run's metrics over time and a short Markdown summary (RUN/report.md); given a
-    /// sweep's folder, the same for each of its runs.
+    /// Plots of a run's records over time and a short Markdown summary (RUN/report.md): a boom
+    /// run's containment, heave and tow force, any run's gauges, and for other runs their
+    /// bodies and walls; given a sweep's folder, the same for each of its runs.
     Report {
         /// Run folder, or a sweep's folder (a report for each of its runs).
         run: PathBuf,

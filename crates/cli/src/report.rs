@@ -1,5 +1,7 @@
-//! `boomsph report`: plots of a boom run's metrics over time (retention length, escaped oil,
-//! heave, tow force) and a short Markdown summary, from its oil.csv, bodies.csv and summary.json.
+//! `boomsph report`: plots of a run's records over time and a short Markdown summary, from its
+//! summary.json and CSV files: for a boom run the retention length, escaped oil, heave and tow
+//! force (oil.csv, bodies.csv); for any run its gauges (gauges.csv), and for a run without a
+//! boom its bodies' motion and loads (bodies.csv) and the walls' loads (forces.csv).
 
 use crate::plot::{line_plot, Series};
 use anyhow::{bail, Context, Result};
@@ -427,8 +429,15 @@ pub fn report(run: &Path) -> Result<String> {
             md.push('\n');
         }
     }
+    gauge_figures(run, &dir, &mut figures)?;
+    if case.boom.is_none() {
+        body_and_wall_figures(run, &dir, &mut figures)?;
+    }
     if figures.is_empty() {
-        bail!("{}: no oil.csv or bodies.csv to report on", run.display());
+        bail!(
+            "{}: nothing to plot (no oil.csv, and no gauges, bodies or walls in its CSV files)",
+            run.display()
+        );
     }
     md.push_str("## Figures\n\n");
     for (title, file) in &figures {
@@ -436,6 +445,149 @@ pub fn report(run: &Path) -> Result<String> {
     }
     crate::output::write_atomic(&run.join("report.md"), md.as_bytes())?;
     Ok(md)
+}
+
+/// Plots the series that have points (a gauge in air records nothing) against time into
+/// `dir/file` and lists the figure; nothing when none has.
+fn plot_over_time(
+    dir: &Path,
+    file: &str,
+    title: &str,
+    axis: &str,
+    series: Vec<Series>,
+    figures: &mut Vec<(String, String)>,
+) -> Result<()> {
+    let series: Vec<Series> = series
+        .into_iter()
+        .filter(|s| !s.points.is_empty())
+        .collect();
+    if !series.is_empty() {
+        line_plot(&dir.join(file), title, "time (s)", axis, &series, true)?;
+        figures.push((title.to_string(), file.to_string()));
+    }
+    Ok(())
+}
+
+/// What gauges.csv columns hold, by their name's ending: (ending, figure file, title, axis).
+const GAUGE_QUANTITIES: &[(&str, &str, &str, &str)] = &[
+    (
+        ".elevation_m",
+        "gauges_elevation.png",
+        "Free-surface elevation at the gauges",
+        "elevation (m)",
+    ),
+    (
+        ".pressure_Pa",
+        "gauges_pressure.png",
+        "Pressure at the probes",
+        "pressure (Pa)",
+    ),
+    (".front_m", "gauges_front.png", "Front positions", "x (m)"),
+    (
+        "_m_s",
+        "gauges_velocity.png",
+        "Velocity at the point gauges",
+        "velocity (m/s)",
+    ),
+];
+
+/// One figure per kind of gauge in the run's gauges.csv (elevations, pressures, fronts,
+/// velocities), each gauge a line; none when the case has no gauges.
+fn gauge_figures(run: &Path, dir: &Path, figures: &mut Vec<(String, String)>) -> Result<()> {
+    let path = run.join("gauges.csv");
+    if !path.exists() {
+        return Ok(());
+    }
+    let t = Table::read(&path)?;
+    for (ending, file, title, axis) in GAUGE_QUANTITIES {
+        let series: Vec<Series> = (t.head.iter().skip(1))
+            .filter(|h| h.ends_with(ending))
+            .enumerate()
+            .filter_map(|(k, h)| {
+                let label = h.strip_suffix(ending).unwrap_or(h).replace('.', " ");
+                t.series("time_s", h, &label, k, 1.0, 0.0)
+            })
+            .collect();
+        plot_over_time(dir, file, title, axis, series, figures)?;
+    }
+    Ok(())
+}
+
+/// For a run without a boom: each body's displacement from its start and the fluid's force on
+/// it (bodies.csv), and the fluid's force on the walls (forces.csv).
+fn body_and_wall_figures(
+    run: &Path,
+    dir: &Path,
+    figures: &mut Vec<(String, String)>,
+) -> Result<()> {
+    let bodies = run.join("bodies.csv");
+    if bodies.exists() {
+        let t = Table::read(&bodies)?;
+        let names: Vec<String> = (t.head.iter())
+            .filter_map(|h| h.strip_suffix(".x_m").map(str::to_string))
+            .collect();
+        for name in names {
+            let start = |q: &str| {
+                t.col(&format!("{name}.{q}"))
+                    .and_then(|c| c.first().copied())
+                    .unwrap_or(0.0)
+            };
+            let (x0, z0) = (start("x_m"), start("z_m"));
+            let moved: Vec<Series> = [("x_m", "x", 0, x0), ("z_m", "z", 1, z0)]
+                .iter()
+                .filter_map(|(q, l, c, o)| {
+                    t.series("time_s", &format!("{name}.{q}"), l, *c, 1.0, *o)
+                })
+                .collect();
+            plot_over_time(
+                dir,
+                &format!("body_{name}_motion.png"),
+                &format!("Body `{name}`: displacement from its start"),
+                "displacement (m)",
+                moved,
+                figures,
+            )?;
+            let force: Vec<Series> = [("fx_N_per_m", "fx", 0), ("fz_N_per_m", "fz", 1)]
+                .iter()
+                .filter_map(|(q, l, c)| t.series("time_s", &format!("{name}.{q}"), l, *c, 1.0, 0.0))
+                .collect();
+            plot_over_time(
+                dir,
+                &format!("body_{name}_force.png"),
+                &format!("Body `{name}`: the fluid's force on it"),
+                "force (N/m)",
+                force,
+                figures,
+            )?;
+        }
+    }
+    let walls = run.join("forces.csv");
+    if walls.exists() {
+        let t = Table::read(&walls)?;
+        let mut k = 0;
+        let mut series = Vec::new();
+        for h in t.head.iter().skip(1) {
+            if let Some(w) = h
+                .strip_suffix(".fx_N_per_m")
+                .map(|w| (w, "fx"))
+                .or_else(|| h.strip_suffix(".fz_N_per_m").map(|w| (w, "fz")))
+            {
+                if let Some(s) = t.series("time_s", h, &format!("{} {}", w.0, w.1), k, 1.0, 0.0) {
+                    series.push(s);
+                    k += 1;
+                }
+            }
+        }
+        plot_over_time(
+            dir,
+            "walls_force.png",
+            "The fluid's force on the walls",
+            "force (N/m)",
+            series,
+            figures,
+        )?;
+    }
+    Ok(())
 }
 
 /// The report's line on the boom's mass (kg per metre of boom) and where it came from, from

@@ -319,7 +319,8 @@ fn body_particles_stay_rigid() {
 /// the floor's, a row of fluid between), stays there: its particles never come closer than
 /// 1.5 dp to the floor's face and it neither sinks into the floor nor lifts off. (Landing on the
 /// floor at speed is not tested: the film of fluid under a falling box cannot drain at this
-/// resolution, and a box sinking from 0.15 m drove its density past the 1.3 rho0 limit.)
+/// resolution, and a box sinking from 0.15 m drove its density past the 1.3 rho0 limit.) And
+/// `report` on the run plots the body's motion and load and the walls' load.
 #[test]
 fn heavy_box_rests_on_the_floor() {
     let text = r#"
@@ -370,6 +371,17 @@ rotation = "locked"
         highest < rest + 0.1 * c.dp,
         "the box lifted off to z = {highest}"
     );
+    // `report` on a run without a boom plots its body and walls (this case has no gauges).
+    let md = boomsph::report::report(&dir).unwrap();
+    for f in [
+        "body_stone_motion.png",
+        "body_stone_force.png",
+        "walls_force.png",
+    ] {
+        assert!(md.contains(&format!("(report/{f})")), "{f}: {md}");
+        assert!(dir.join("report").join(f).exists(), "{f}");
+    }
+    assert!(!md.contains("gauges_"), "{md}");
 }
 
 /// The open channel of `validate towed-box` (the `towed-box` case: 1 m of water, periodic in x)
