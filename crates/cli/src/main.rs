@@ -47,7 +47,8 @@ enum Cmd {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
-    /// Validate a case: particle counts, time step, estimated run time, warnings.
+    /// Validate a case: particle counts, time step, warnings, and the run time estimated from a
+    /// few of its steps timed here (a case whose first steps fail is an error).
     Check {
         /// Built-in case name or path.
         case: String,
@@ -244,6 +245,31 @@ fn towed_speed_line(k: &boomsph::validate_bodies::Towed) -> String {
     )
 }
 
+/// Wall-clock seconds one time step of the set-up takes on this machine (the global thread
+/// pool): the median of up to 10 steps after 2 to warm up, fewer when they take over about
+/// 2 s in all. An error when the solver cannot start from the set-up or a step fails (a
+/// density out of range, a particle leaving the domain), as the run would.
+fn trial_step_seconds(s: &boomsph::setup::Setup) -> Result<f64> {
+    let mut solver = sph::solver::Solver::new(s.config.clone(), s.particles.clone())
+        .map_err(|e| anyhow::anyhow!("the initial state is invalid: {e}; a density out of range here usually means physics.c0 (or coefsound) is too small for the water depth"))?;
+    let start = std::time::Instant::now();
+    let mut times = Vec::new();
+    for k in 0..12 {
+        let t0 = std::time::Instant::now();
+        solver
+            .step()
+            .map_err(|e| anyhow::anyhow!("step {} failed: {e}", k + 1))?;
+        if k >= 2 {
+            times.push(t0.elapsed().as_secs_f64());
+        }
+        if k >= 3 && start.elapsed().as_secs_f64() > 2.0 {
+            break;
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(times[times.len() / 2])
+}
+
 fn main() {
     let cli = Cli::parse();
     if let Err(e) = real_main(cli) {
@@ -387,9 +413,11 @@ fn real_main(cli: Cli) -> Result<()> {
                 .min(dt_nu);
             let steps = (c.time.end + c.time.settle) / dt;
             let threads = rayon::current_num_threads();
-            // Rough: 0.4 to 1.0 M fluid particle-steps/s per core here, less for small cases
-            // (docs/performance.md); 0.5 M is taken.
-            let est_s = p.n_fluid() as f64 * steps / (0.5e6 * threads as f64);
+            // The case's own first steps on this machine, timed.
+            let trial = trial_step_seconds(&s).map_err(|e| {
+                anyhow::anyhow!("the case is valid but its first steps fail, as the run would: {e}")
+            })?;
+            let est_s = trial * steps;
             println!("case `{}`: {}", c.name, c.description);
             println!(
                 "particles: {} fluid, {} boundary ({} of them in bodies), {} in all (estimate before building: {:.0})",
@@ -589,7 +617,10 @@ fn real_main(cli: Cli) -> Result<()> {
             } else {
                 String::new()
             };
-            println!("estimated run time: {est_s:.0} s{about} with {threads} threads (rough; `boomsph bench` measures this machine)");
+            println!(
+                "estimated run time: {est_s:.0} s{about} with {threads} threads: {} s per step (the case's first steps, timed here now, so slower on a busy machine) times the steps above; rough, as the time step varies",
+                g4(trial)
+            );
             println!(
                 "domain: x {}..{} m, z {}..{} m",
                 g4(cfg.domain.min.x),

@@ -279,6 +279,15 @@ fn unstable_run_stops_with_step_and_time_and_keeps_output() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("r/summary.json")).unwrap())
             .unwrap();
     assert_eq!(s["status"], "failed");
+    // `check` times the case's first steps, so it finds a case that cannot start.
+    let (code, out) = boomsph(&["check", "case.toml", "--set", "physics.c0=0.1"], &dir);
+    assert_eq!(code, 1, "{out}");
+    for part in ["first steps fail", "density", "physics.c0"] {
+        assert!(out.contains(part), "{part}: {out}");
+    }
+    let (code, out) = boomsph(&["check", "case.toml"], &dir);
+    assert_eq!(code, 0, "{out}");
+    assert!(out.contains("s per step (the case's first steps"), "{out}");
 }
 
 /// Boom, slick and sweep settings: the key, the value and what is allowed.
