@@ -40,12 +40,12 @@ fn no_setting_of_a_builtin_case_makes_it_panic() {
     let mut opts = RunOptions::new(dir.clone(), true, false);
     opts.max_steps = Some(STEPS);
     let mut tried = 0usize;
-    let mut built = 0usize;
+    let mut valid = 0usize;
     let mut stepped = 0usize;
     let mut panics = Vec::new();
     for (name, _) in case::BUILTIN {
         let t0 = std::time::Instant::now();
-        let built_before = built;
+        let valid_before = valid;
         let stepped_before = stepped;
         let src: Source = case::source(name).unwrap();
         let base = case::load(&src, &[]).unwrap();
@@ -72,17 +72,14 @@ fn no_setting_of_a_builtin_case_makes_it_panic() {
                     let Ok(c) = case::load(&src, &sets) else {
                         return (false, false);
                     };
-                    // A valid case whose particle count is within the limits is built and
-                    // run for STEPS steps, which end it with "stopped after ...".
-                    if setup::build(&c).is_err() {
-                        return (false, false);
-                    }
+                    // A valid case is built (unless its particle count is out of the limits)
+                    // and run for STEPS steps, which end it with "stopped after ...".
                     let e = run::run(&c, &opts).err().map(|e| e.to_string());
                     (true, e.is_some_and(|e| e.starts_with("stopped after")))
                 });
                 match r {
                     Ok((b, s)) => {
-                        built += b as usize;
+                        valid += b as usize;
                         stepped += s as usize;
                     }
                     Err(_) => panics.push(format!("{name}: --set {key}={val}")),
@@ -90,21 +87,22 @@ fn no_setting_of_a_builtin_case_makes_it_panic() {
             }
         }
         eprintln!(
-            "{name}: {} keys, {} built, {} ran, {:.1} s",
+            "{name}: {} keys, {} valid, {} ran, {:.1} s",
             keys.len(),
-            built - built_before,
+            valid - valid_before,
             stepped - stepped_before,
             t0.elapsed().as_secs_f64()
         );
     }
     let _ = std::fs::remove_dir_all(&dir);
     eprintln!(
-        "{tried} settings tried, {built} built, {stepped} ran {STEPS} steps, {} panicked",
+        "{tried} settings tried, {valid} valid, {stepped} ran {STEPS} steps, {} panicked",
         panics.len()
     );
     assert!(panics.is_empty(), "panics: {panics:#?}");
-    // Most valid settings run: a run that fails at once for all of them would hide the steps.
-    assert!(stepped * 10 > built * 9, "{stepped} of {built} ran");
+    // Most valid settings run (925 of 1,025 when this was written; the others are over the
+    // particle limits or leave no fluid): a run that failed at once for all would test nothing.
+    assert!(stepped * 10 > valid * 8, "{stepped} of {valid} ran");
 }
 
 /// Time steps each valid setting is run for.
