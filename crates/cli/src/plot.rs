@@ -13,17 +13,21 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Draw as a line (true) or as markers (false).
     pub line: bool,
-    /// Colour index (0..6).
+    /// Colour index (0..10; larger ones repeat).
     pub colour: usize,
 }
 
-const COLOURS: [RGBColor; 6] = [
+const COLOURS: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
     RGBColor(255, 127, 14),
     RGBColor(148, 103, 189),
     RGBColor(0, 0, 0),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(23, 190, 207),
 ];
 
 /// Registers a system TrueType font for text (Debian's fonts-dejavu-core); false if none is found.

@@ -504,8 +504,9 @@ fn gauge_figures(run: &Path, dir: &Path, figures: &mut Vec<(String, String)>) ->
             .filter(|h| h.ends_with(ending))
             .enumerate()
             .filter_map(|(k, h)| {
-                let label = h.strip_suffix(ending).unwrap_or(h).replace('.', " ");
-                t.series("time_s", h, &label, k, 1.0, 0.0)
+                // (A gauge's name may hold a dot: eta_2.33L.)
+                let label = h.strip_suffix(ending).unwrap_or(h);
+                t.series("time_s", h, label, k, 1.0, 0.0)
             })
             .collect();
         plot_over_time(dir, file, title, axis, series, figures)?;
