@@ -248,6 +248,26 @@ pub fn report(run: &Path) -> Result<String> {
                 vec![s],
             )?;
         }
+        // The open water between the float and the oil: where it passes the cluster radius the
+        // slick is not counted as held and the retention length reads 0 (docs/boom.md).
+        if let Some(g) = t.series("time_s", "gap_m", "open water", 0, 1.0, 0.0) {
+            let r = case.slick.as_ref().map_or(2.0, |s| s.cluster_radius);
+            let limit = Series {
+                label: format!(
+                    "about where it stops counting as held: (slick.cluster_radius - 1) dp = {:.3} m",
+                    (r - 1.0) * case.dp
+                ),
+                points: g.points.iter().map(|p| (p.0, (r - 1.0) * case.dp)).collect(),
+                line: true,
+                colour: 1,
+            };
+            plot(
+                "gap.png",
+                "Open water between the float and the slick",
+                "gap (m)",
+                vec![g, limit],
+            )?;
+        }
         if let Some(s) = t.series(
             "time_s",
             "max_thickness_m",

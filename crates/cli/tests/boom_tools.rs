@@ -60,6 +60,7 @@ fn render_and_report_a_boom_run() {
     assert!(md.contains("retention length at the end"), "{md}");
     for f in [
         "retention_length.png",
+        "gap.png",
         "escaped.png",
         "heave.png",
         "tow_force.png",
