@@ -997,7 +997,8 @@ fn key_error(path: &str, message: &str) -> String {
 
 /// Applies one `KEY=VALUE` to a TOML table. KEY is a dotted path; a number selects an array
 /// element (`gauges.0.x`), and the number one past the last appends a whole element
-/// (`gauges.8={ ... }` on a list of eight). VALUE is read as TOML (`0.02`, `true`, `[1, 2]`,
+/// (`gauges.8={ ... }` on a list of eight; `gauges.0={ ... }` starts a list the case does not
+/// have). VALUE is read as TOML (`0.02`, `true`, `[1, 2]`,
 /// `"text"`), and taken as a plain string when it is not valid TOML
 /// (`--set physics.viscosity=artificial`).
 pub fn apply_set(table: &mut toml::Table, kv: &str) -> Result<()> {
@@ -1028,9 +1029,16 @@ fn set_path(cur: &mut toml::Value, parts: &[&str], i: usize, value: toml::Value)
                 t.insert(part.to_string(), value);
                 return Ok(());
             }
-            let next = t
-                .entry(part.to_string())
-                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            // A missing key becomes a table, or a list when the next part is an index
+            // (`--set gauges.0={...}` in a case without gauges starts the list).
+            let next_is_index = parts[i + 1].bytes().all(|b| b.is_ascii_digit());
+            let next = t.entry(part.to_string()).or_insert_with(|| {
+                if next_is_index {
+                    toml::Value::Array(Vec::new())
+                } else {
+                    toml::Value::Table(toml::Table::new())
+                }
+            });
             set_path(next, parts, i + 1, value)
         }
         toml::Value::Array(a) => {
@@ -1863,5 +1871,15 @@ mod tests {
         let e = apply_set(&mut t, "g.2.x=4.0").unwrap_err().to_string();
         assert!(e.contains("index 2 is out of range"), "{e}");
         assert_eq!(t["g"].as_array().unwrap().len(), 2);
+        // A list the table does not have yet starts at index 0 (a case without gauges).
+        apply_set(&mut t, "h.0={ x = 5.0 }").unwrap();
+        assert_eq!(t["h"].as_array().unwrap()[0]["x"].as_float(), Some(5.0));
+        let e = apply_set(&mut t, "k.1={ x = 5.0 }")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("has 0 elements") && e.contains("index 0 appends"),
+            "{e}"
+        );
     }
 }

@@ -24,6 +24,12 @@ fn render_and_report_a_boom_run() {
             "run",
             "--set",
             "time.end=0.3",
+            // Two gauges for the report: an elevation gauge whose name holds a dot, and a point
+            // in the air above the water, which records nothing.
+            "--set",
+            "gauges.0={ kind = \"elevation\", name = \"eta_1.5m\", x = 1.5 }",
+            "--set",
+            "gauges.1={ kind = \"point\", name = \"air\", at = [1.5, 2.45] }",
             "--threads",
             "2",
         ],
@@ -64,9 +70,15 @@ fn render_and_report_a_boom_run() {
         "escaped.png",
         "heave.png",
         "tow_force.png",
+        "gauges_elevation.png",
     ] {
         assert!(run.join("report").join(f).exists(), "{f}");
     }
+    // The point in the air has no pressure or velocity to plot.
+    assert!(
+        !md.contains("gauges_pressure") && !md.contains("gauges_velocity"),
+        "{md}"
+    );
 }
 
 #[test]
