@@ -24,9 +24,14 @@ pub struct Sweep {
     /// The case every run starts from: a built-in name or a case file (default "boom").
     #[serde(default = "d_case")]
     pub case: String,
-    /// Skirt types (`boom.type`).
+    /// Skirt types (`boom.type`), or names of `skirts`.
     #[serde(default = "d_booms")]
     pub booms: Vec<String>,
+    /// Named custom skirts: a name listed in `booms` runs `boom.type = "custom"` with these
+    /// segments as its `boom.skirt` (`{ kind = "line", length, angle }`, `{ kind = "arc",
+    /// radius, angle }`; docs/case-format.md, `[boom]`).
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub skirts: std::collections::BTreeMap<String, Vec<toml::Value>>,
     /// Oils (`oil`).
     #[serde(default = "d_oils")]
     pub oils: Vec<String>,
@@ -129,6 +134,30 @@ pub fn load(spec: &str) -> Result<Sweep> {
         toml::from_str(&text).map_err(|e: toml::de::Error| anyhow!("{label}: {e}"))?;
     let s: Sweep = serde_path_to_error::deserialize(v)
         .map_err(|e| anyhow!("{label}: key `{}`: {}", e.path(), e.inner()))?;
+    const TYPES: [&str; 6] = ["A", "B", "C", "D", "E", "custom"];
+    for (name, segments) in &s.skirts {
+        if TYPES.contains(&name.as_str()) {
+            bail!("{label}: key `skirts.{name}`: `{name}` is a built-in skirt type; give the skirt another name");
+        }
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-')
+        {
+            bail!("{label}: key `skirts.{name}`: a skirt's name is part of its runs' folder names: letters, digits, `_` and `-` only");
+        }
+        if segments.is_empty() {
+            bail!("{label}: key `skirts.{name}`: give at least one segment");
+        }
+    }
+    for b in &s.booms {
+        if !TYPES.contains(&b.as_str()) && !s.skirts.contains_key(b) {
+            bail!(
+                "{label}: key `booms`: `{b}` is neither a skirt type ({}) nor a skirt named in `skirts`",
+                TYPES.join(", ")
+            );
+        }
+    }
     for (key, n) in [
         ("booms", s.booms.len()),
         ("oils", s.oils.len()),
@@ -193,15 +222,27 @@ pub fn cells(s: &Sweep) -> Vec<Cell> {
 pub fn cell_case(s: &Sweep, cell: &Cell, user_sets: &[String]) -> Result<Case> {
     let mut sets = s.set.clone();
     sets.extend(user_sets.iter().cloned());
-    sets.push(format!("boom.type={}", cell.boom));
+    let boom = match s.skirts.get(&cell.boom) {
+        Some(segments) => {
+            sets.push("boom.type=custom".into());
+            sets.push(format!(
+                "boom.skirt={}",
+                toml::Value::Array(segments.clone())
+            ));
+            format!("the skirt `skirts.{}` as boom.type = custom", cell.boom)
+        }
+        None => {
+            sets.push(format!("boom.type={}", cell.boom));
+            format!("boom.type = {}", cell.boom)
+        }
+    };
     sets.push(format!("oil={}", cell.oil));
     sets.push(format!("boom.speed={}", cell.speed));
     let mut c = case::load(&case::source(&s.case)?, &sets).with_context(|| {
         format!(
-            "sweep `{}`, run {} (from its `booms`, `oils` and `speeds`: boom.type = {}, oil = {}, boom.speed = {})",
+            "sweep `{}`, run {} (from its `booms`, `oils` and `speeds`: {boom}, oil = {}, boom.speed = {})",
             s.name,
             cell.label(),
-            cell.boom,
             cell.oil,
             cell.speed
         )
@@ -918,6 +959,42 @@ fn failure_order(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A sweep file's named skirt runs as `boom.type = "custom"` with its segments, beside the
+    /// built-in types; a name that shadows a type, a boom that is neither, and a skirt without
+    /// segments are errors naming the key.
+    #[test]
+    fn named_skirts_run_as_custom_booms() {
+        let dir = std::env::temp_dir().join(format!("boomsph-skirts-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("s.toml");
+        let write = |text: &str| {
+            std::fs::write(&file, text).unwrap();
+            load(file.to_str().unwrap())
+        };
+        let s = write(
+            "name = \"mine\"\nbooms = [\"A\", \"hook\"]\n[skirts]\nhook = [\n  { kind = \"line\", length = 0.5, angle = 0 },\n  { kind = \"arc\", radius = 0.2, angle = 60 },\n]\n",
+        )
+        .unwrap();
+        let cells = cells(&s);
+        assert_eq!(cells[1].label(), "hook-heavy-oil-0.30-waves");
+        let a = cell_case(&s, &cells[0], &[]).unwrap();
+        assert_eq!(a.boom.as_ref().unwrap().kind, "A");
+        let c = cell_case(&s, &cells[1], &[]).unwrap();
+        let b = c.boom.as_ref().unwrap();
+        assert_eq!(b.kind, "custom");
+        assert_eq!(b.skirt.len(), 2);
+        for (text, part) in [
+            ("name = \"x\"\nbooms = [\"C\"]\n[skirts]\nC = [{ kind = \"line\", length = 0.5, angle = 0 }]\n", "`skirts.C`"),
+            ("name = \"x\"\nbooms = [\"hook\"]\n", "`hook` is neither"),
+            ("name = \"x\"\nbooms = [\"e\"]\n[skirts]\ne = []\n", "at least one segment"),
+            ("name = \"x\"\nbooms = [\"a b\"]\n[skirts]\n\"a b\" = [{ kind = \"line\", length = 0.5, angle = 0 }]\n", "folder names"),
+        ] {
+            let e = write(text).unwrap_err().to_string();
+            assert!(e.contains(part), "{part}: {e}");
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     /// The paper's order A, E, D, B, C against A 43, D 50, C 107 and B, E not failing: A before
     /// all four and D before B and C are kept; E (no failure) before D, B and C is not, nor B

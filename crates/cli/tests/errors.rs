@@ -407,7 +407,7 @@ fn bad_boom_settings_are_rejected_with_clear_messages() {
     let (code, out) = boomsph(&["sweep", "no-such-sweep"], &dir);
     assert_eq!(code, 1, "{out}");
     assert!(out.contains("paper-table3"), "{out}");
-    // A sweep file with a boom type that does not exist: the sweep, its list and the value.
+    // A sweep file with a boom type that does not exist: the file, its list and the value.
     std::fs::write(
         dir.join("s.toml"),
         "name = \"mine\"\nbooms = [\"A\", \"Q\"]\n",
@@ -415,7 +415,20 @@ fn bad_boom_settings_are_rejected_with_clear_messages() {
     .unwrap();
     let (code, out) = boomsph(&["sweep", "s.toml", "--out", "sw"], &dir);
     assert_eq!(code, 1, "{out}");
-    for part in ["sweep `mine`", "`booms`", "boom.type = Q", "\"A\", \"B\""] {
+    for part in [
+        "s.toml",
+        "`booms`",
+        "`Q`",
+        "A, B, C, D, E, custom",
+        "`skirts`",
+    ] {
+        assert!(out.contains(part), "{part}: {out}");
+    }
+    // One with an oil the case does not know: the sweep, the run and what its lists gave it.
+    std::fs::write(dir.join("s.toml"), "name = \"mine\"\noils = [\"tar\"]\n").unwrap();
+    let (code, out) = boomsph(&["sweep", "s.toml", "--out", "sw"], &dir);
+    assert_eq!(code, 1, "{out}");
+    for part in ["sweep `mine`", "C-tar-0.30-waves", "oil = tar", "`oils`"] {
         assert!(out.contains(part), "{part}: {out}");
     }
     let (code, out) = boomsph(&["render", "no-such-run"], &dir);
