@@ -553,19 +553,29 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
     crate::output::write_atomic(&out.join("results.csv"), csv.as_bytes())?;
 
     // table.md: per (speed, waves), booms across, oils down: ours (reference).
-    let mut md = format!("# Sweep `{}`\n\n{}\n\n", s.name, s.description);
+    let mut md = format!("# Sweep `{}`\n\n", s.name);
+    if !s.description.is_empty() {
+        let _ = write!(md, "{}\n\n", s.description);
+    }
     let dps: Vec<String> = cases.iter().map(|c| c.dp.to_string()).collect();
     let _ = writeln!(
         md,
-        "Resolution dp = {} m; physical time {} s per run. Each cell: ours (reference{}).\n",
+        "Resolution dp = {} m; physical time {} s per run. {}\n",
         dps.first().cloned().unwrap_or_default(),
         cases.first().map_or(0.0, |c| c.time.end),
-        if s.reference_source.is_empty() {
-            String::new()
-        } else {
-            format!(", {}", s.reference_source)
+        match (s.reference.is_empty(), s.reference_source.is_empty()) {
+            (true, _) => "Each cell: ours (the sweep file gives no reference values).".to_string(),
+            (false, true) => "Each cell: ours (reference).".to_string(),
+            (false, false) => format!("Each cell: ours (reference, {}).", s.reference_source),
         }
     );
+    for (name, segments) in &s.skirts {
+        let _ = writeln!(
+            md,
+            "Skirt `{name}` (custom, from the sweep file): {}\n",
+            toml::Value::Array(segments.clone())
+        );
+    }
     let booms: Vec<&String> = s.booms.iter().collect();
     for &waves in &s.waves {
         for &speed in &s.speeds {
