@@ -55,6 +55,10 @@ enum Cmd {
         /// Override a setting (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+        /// Also draw the case as it is set up into this PNG file (the boom's window for a boom
+        /// case, the whole tank otherwise).
+        #[arg(long, value_name = "FILE")]
+        picture: Option<PathBuf>,
     },
     /// List the built-in cases.
     Cases,
@@ -396,7 +400,11 @@ fn real_main(cli: Cli) -> Result<()> {
             );
             print!("{}", case::to_toml(&c));
         }
-        Cmd::Check { case, sets } => {
+        Cmd::Check {
+            case,
+            sets,
+            picture,
+        } => {
             let c = load(&case, &sets)?;
             let est = estimate_particles(&c);
             let s = build(&c)?;
@@ -630,6 +638,10 @@ fn real_main(cli: Cli) -> Result<()> {
             );
             for w in &s.warnings {
                 println!("warning: {w}");
+            }
+            if let Some(path) = picture {
+                boomsph::render::picture(&c, &s.particles, 1200, &path)?;
+                println!("picture of the set-up in {}", path.display());
             }
             println!("ok");
         }

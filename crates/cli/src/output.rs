@@ -221,6 +221,24 @@ pub struct Frame {
     pub id: Vec<u32>,
 }
 
+impl Frame {
+    /// The frame of a particle set as it is (no time, no file): what a particle file of it
+    /// would hold, in the set's own order.
+    pub fn from_particles(p: &sph::particles::Particles) -> Frame {
+        let f = |v: &sph::math::Vector| [v.x as f32, v.y as f32];
+        Frame {
+            pos: p.pos.iter().map(f).collect(),
+            vel: p.vel.iter().map(f).collect(),
+            phase: p.phase.clone(),
+            kind: p.kind.iter().map(|k| k.code()).collect(),
+            body: (0..p.len())
+                .map(|i| p.object.get(i).map_or(-1, |&o| o as i32))
+                .collect(),
+            id: p.id.clone(),
+        }
+    }
+}
+
 /// Reads a particle file written by [`vtp_bytes`] (appended raw binary, UInt64 headers).
 pub fn read_vtp(path: &Path) -> Result<Frame> {
     let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;

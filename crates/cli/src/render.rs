@@ -42,7 +42,10 @@ struct Scene {
 }
 
 fn scene(run: &Path, window: &str) -> Result<Scene> {
-    let c = crate::case::load_run_case(run)?;
+    scene_of(&crate::case::load_run_case(run)?, window)
+}
+
+fn scene_of(c: &crate::case::Case, window: &str) -> Result<Scene> {
     let water = c.phase_index("water");
     let boom_object = c
         .boom
@@ -53,7 +56,7 @@ fn scene(run: &Path, window: &str) -> Result<Scene> {
     if let Some(b) = &c.boom {
         title = format!("{} - boom {}, {}, {} m/s", c.name, b.kind, c.oil, b.speed);
         if window == "boom" {
-            let level = crate::boom::waterline(&c, b)?;
+            let level = crate::boom::waterline(c, b)?;
             let length = c.slick.as_ref().map_or(2.0, |s| s.length);
             win = Some((
                 level,
@@ -138,6 +141,71 @@ fn draw(
     buf
 }
 
+/// The tank window: every particle of a frame, with a margin of 2 dp and room above (m).
+fn tank_bounds(f: &Frame, dp: f64) -> (f64, f64, f64, f64) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in &f.pos {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k] as f64);
+            hi[k] = hi[k].max(p[k] as f64);
+        }
+    }
+    let m = 2.0 * dp;
+    (
+        lo[0] - m,
+        hi[0] + m,
+        lo[1] - m,
+        hi[1] + m + 0.15 * (hi[1] - lo[1]),
+    )
+}
+
+/// One frame drawn `width` pixels wide in the scene's window (the boom's, following it, or
+/// `tank`): the RGB buffer and its size.
+fn picture_of(
+    f: &Frame,
+    sc: &Scene,
+    tank: (f64, f64, f64, f64),
+    width: u32,
+    label: &str,
+) -> (Vec<u8>, u32, u32) {
+    let bounds = match sc.window {
+        Some((level, ahead, behind, below, above)) => {
+            // Follow the boom: its particles' leftmost and rightmost x at the water line.
+            let xs: Vec<f64> = (0..f.pos.len())
+                .filter(|&i| Some(f.body[i]) == sc.boom_object)
+                .map(|i| f.pos[i][0] as f64)
+                .collect();
+            let xc = xs.iter().sum::<f64>() / xs.len().max(1) as f64;
+            (xc - ahead, xc + behind, level - below, level + above)
+        }
+        None => tank,
+    };
+    let h = ((width as f64 * (bounds.3 - bounds.2) / (bounds.1 - bounds.0)).round() as u32).max(50);
+    (draw(f, sc, bounds, (width, h), label), width, h)
+}
+
+/// Draws a case as it is set up, before any step or settling, into the PNG file `path` (`width`
+/// pixels wide) from its set-up particles: the window around the boom for a boom case, the
+/// whole tank otherwise. For seeing a geometry (a custom skirt, a body's place) without running
+/// it: `check --picture`.
+pub fn picture(
+    case: &crate::case::Case,
+    particles: &sph::particles::Particles,
+    width: u32,
+    path: &Path,
+) -> Result<()> {
+    if !(100..=8000).contains(&width) {
+        bail!("picture width {width}: allowed 100 to 8000 pixels");
+    }
+    let window = if case.boom.is_some() { "boom" } else { "tank" };
+    let sc = scene_of(case, window)?;
+    let f = Frame::from_particles(particles);
+    let label = format!("{}   as set up", sc.title);
+    let (buf, w, h) = picture_of(&f, &sc, tank_bounds(&f, sc.dp), width, &label);
+    image::save_buffer(path, &buf, w, h, image::ColorType::Rgb8)
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
 /// Renders the frames of run folder `run`; returns the output folder.
 pub fn render(run: &Path, opts: &RenderOptions) -> Result<PathBuf> {
     if opts.window != "tank" && opts.window != "boom" {
@@ -159,45 +227,16 @@ pub fn render(run: &Path, opts: &RenderOptions) -> Result<PathBuf> {
         .clone()
         .unwrap_or_else(|| run.join(format!("render-{}", opts.window)));
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    // The tank window: every particle of the first frame, with a margin.
-    let first = read_vtp(&frames[0].1)?;
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in &first.pos {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k] as f64);
-            hi[k] = hi[k].max(p[k] as f64);
-        }
-    }
-    let m = 2.0 * sc.dp;
-    let tank = (
-        lo[0] - m,
-        hi[0] + m,
-        lo[1] - m,
-        hi[1] + m + 0.15 * (hi[1] - lo[1]),
-    );
+    let tank = tank_bounds(&read_vtp(&frames[0].1)?, sc.dp);
     let picked: Vec<&(f64, PathBuf)> = frames.iter().step_by(opts.every).collect();
     let mut gif_frames: Vec<Vec<u8>> = Vec::new();
     let mut size = (0u32, 0u32);
     let tty = std::io::IsTerminal::is_terminal(&std::io::stderr());
     for (k, (t, path)) in picked.iter().enumerate() {
         let f = read_vtp(path)?;
-        let bounds = match sc.window {
-            Some((level, ahead, behind, below, above)) => {
-                // Follow the boom: its particles' leftmost and rightmost x at the water line.
-                let xs: Vec<f64> = (0..f.pos.len())
-                    .filter(|&i| Some(f.body[i]) == sc.boom_object)
-                    .map(|i| f.pos[i][0] as f64)
-                    .collect();
-                let xc = xs.iter().sum::<f64>() / xs.len().max(1) as f64;
-                (xc - ahead, xc + behind, level - below, level + above)
-            }
-            None => tank,
-        };
-        let w = opts.width;
-        let h = ((w as f64 * (bounds.3 - bounds.2) / (bounds.1 - bounds.0)).round() as u32).max(50);
-        size = (w, h);
         let label = format!("{}   t = {t:.1} s", sc.title);
-        let buf = draw(&f, &sc, bounds, (w, h), &label);
+        let (buf, w, h) = picture_of(&f, &sc, tank, opts.width, &label);
+        size = (w, h);
         let png = out.join(format!("frame_{k:04}.png"));
         image::save_buffer(&png, &buf, w, h, image::ColorType::Rgb8)
             .with_context(|| format!("cannot write {}", png.display()))?;

@@ -11,6 +11,34 @@ fn boomsph(args: &[&str], dir: &Path) -> String {
     text
 }
 
+/// `check --picture` draws a case as it is set up, without running it: a custom skirt in the
+/// boom's window, the float and skirt in the boom's colour on the water.
+#[test]
+fn check_draws_the_set_up() {
+    let dir = common::run_dir("boom_tools_picture");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = boomsph(
+        &[
+            "check",
+            "boom-short",
+            "--set",
+            "boom.type=custom",
+            "--set",
+            "boom.skirt=[{ kind = \"line\", length = 0.4, angle = 0 }, { kind = \"arc\", radius = 0.3, angle = 30 }]",
+            "--picture",
+            "p.png",
+        ],
+        &dir,
+    );
+    assert!(out.contains("picture of the set-up in p.png"), "{out}");
+    let img = image::open(dir.join("p.png")).unwrap().to_rgb8();
+    assert_eq!(img.width(), 1200);
+    let count = |c: [u8; 3]| img.pixels().filter(|p| p.0 == c).count();
+    assert!(count([220, 40, 40]) > 1000, "boom");
+    assert!(count([120, 170, 230]) > 10000, "water");
+    assert!(count([90, 50, 10]) > 100, "oil");
+}
+
 #[test]
 fn render_and_report_a_boom_run() {
     let dir = common::run_dir("boom_tools");
