@@ -250,7 +250,10 @@ pub fn report(run: &Path) -> Result<String> {
         }
         // The open water between the float and the oil: where it passes the cluster radius the
         // slick is not counted as held and the retention length reads 0 (docs/boom.md).
-        if let Some(g) = t.series("time_s", "gap_m", "open water", 0, 1.0, 0.0) {
+        if let Some(g) = t
+            .series("time_s", "gap_m", "open water", 0, 1.0, 0.0)
+            .filter(|g| !g.points.is_empty())
+        {
             let r = case.slick.as_ref().map_or(2.0, |s| s.cluster_radius);
             let limit = Series {
                 label: format!(
