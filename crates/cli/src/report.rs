@@ -229,9 +229,7 @@ pub fn report(run: &Path) -> Result<String> {
     if oil_csv.exists() {
         let t = Table::read(&oil_csv)?;
         let mut plot = |file: &str, title: &str, ylabel: &str, s: Vec<Series>| -> Result<()> {
-            line_plot(&dir.join(file), title, "time (s)", ylabel, &s, true)?;
-            figures.push((title.to_string(), file.to_string()));
-            Ok(())
+            plot_over_time(&dir, file, title, ylabel, s, &mut figures)
         };
         if let Some(s) = t.series(
             "time_s",
@@ -252,6 +250,7 @@ pub fn report(run: &Path) -> Result<String> {
         // slick is not counted as held and the retention length reads 0 (docs/boom.md).
         if let Some(g) = t
             .series("time_s", "gap_m", "open water", 0, 1.0, 0.0)
+            // (No oil ahead of the float at any output: no figure, not a line at the limit.)
             .filter(|g| !g.points.is_empty())
         {
             let r = case.slick.as_ref().map_or(2.0, |s| s.cluster_radius);
