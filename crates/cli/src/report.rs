@@ -246,7 +246,7 @@ pub fn report(run: &Path) -> Result<String> {
                 vec![s],
             )?;
         }
-        // The open water between the float and the oil: where it passes the cluster radius the
+        // The open water between the float and the oil: past about (cluster_radius - 1) dp the
         // slick is not counted as held and the retention length reads 0 (docs/boom.md).
         if let Some(g) = t
             .series("time_s", "gap_m", "open water", 0, 1.0, 0.0)

@@ -134,7 +134,7 @@ pub fn load(spec: &str) -> Result<Sweep> {
         toml::from_str(&text).map_err(|e: toml::de::Error| anyhow!("{label}: {e}"))?;
     let s: Sweep = serde_path_to_error::deserialize(v)
         .map_err(|e| anyhow!("{label}: key `{}`: {}", e.path(), e.inner()))?;
-    const TYPES: [&str; 6] = ["A", "B", "C", "D", "E", "custom"];
+    use crate::boom::SKIRT_TYPES as TYPES;
     for (name, segments) in &s.skirts {
         if TYPES.contains(&name.as_str()) {
             bail!("{label}: key `skirts.{name}`: `{name}` is a built-in skirt type; give the skirt another name");
