@@ -21,7 +21,8 @@ pub struct Boom {
     /// Skirt type: "A" (straight), "B", "C" (fold), "D", "E" (turn), or "custom" (`skirt`).
     #[serde(rename = "type", default = "d_type")]
     pub kind: String,
-    /// Initial x of the float's centre (m).
+    /// Initial x of the float's centre (m), as set; the boom is built at most dp/2 from it, on
+    /// the water's lattice ([`placed_x`]).
     pub x: f64,
     /// Still-water level the float sits in (m); default: the top of the water lattice.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -443,8 +444,32 @@ pub fn lattice_water_column(c: &Case, x: Real) -> Option<(Real, Real)> {
         .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
 }
 
+/// The x (m) of the left end of the water lattice under `x` (m): the min x of the first fluid
+/// box that spans it (its particles sit at that x plus odd multiples of dp/2); None without one.
+pub fn lattice_origin_x(c: &Case, x: Real) -> Option<Real> {
+    c.geometry.fluid.iter().find_map(|f| match f {
+        FluidShape::Box { min, max, .. } if min[0] <= x && x <= max[0] => Some(min[0]),
+        _ => None,
+    })
+}
+
+/// The x (m) of the float's centre as built: `boom.x` moved by at most dp/2 so that the float's
+/// front face lies on a line of the water's lattice ([`lattice_origin_x`] plus a whole number of
+/// dp). The water's and the slick's last columns then sit dp/2 from the face, as fluid does at a
+/// wall, whatever `boom.x` is; without it they started 0.5 to 1.5 dp off, by how the face fell
+/// on the lattice (docs/boom.md, "The slick"). `boom.x` as set where no fluid box spans it.
+pub fn placed_x(c: &Case, b: &Boom) -> Real {
+    let Some(x0) = lattice_origin_x(c, b.x) else {
+        return b.x;
+    };
+    let face = b.x - 0.5 * b.float_width;
+    let k = ((face - x0) / c.dp).round();
+    b.x + (x0 + k * c.dp - face)
+}
+
 /// Builds the boom's outline, particles and mass at spacing `dp`, floating at `waterline` in
-/// water of density `rho_water` (kg/m3).
+/// water of density `rho_water` (kg/m3), its float centred on `b.x` (the case's boom goes
+/// through [`boom_body`], which first puts it on the water's lattice).
 pub fn geometry(b: &Boom, dp: Real, waterline: Real, rho_water: Real) -> BoomGeometry {
     let draft = b.draft();
     let (w, hf) = (b.float_width, b.float_height);
@@ -539,10 +564,14 @@ pub fn waterline(c: &Case, b: &Boom) -> Result<Real> {
 }
 
 /// The case's boom as a rigid body (mass from the draft, towed, heave free) with its particles,
-/// and its geometry; None for a case without a boom.
+/// and its geometry, built at [`placed_x`]; None for a case without a boom.
 pub fn boom_body(c: &Case) -> Result<Option<(Body, BoomGeometry)>> {
-    let Some(b) = &c.boom else {
+    let Some(set) = &c.boom else {
         return Ok(None);
+    };
+    let b = &Boom {
+        x: placed_x(c, set),
+        ..set.clone()
     };
     let g = geometry(b, c.dp, waterline(c, b)?, water_density(c));
     if b.ballast > g.mass {
@@ -610,8 +639,10 @@ pub fn slick_shape(c: &Case, g: &BoomGeometry) -> Option<(FluidShape, usize, Rea
     let rows = ((s.thickness / dp).round() as usize).max(1);
     let sunk = ((rows as Real * rho_o / water_density(c)).round() as usize).max(1);
     let top = g.waterline - sunk as Real * dp + rows as Real * dp;
-    // The rear edge on the water lattice, which starts at a whole number of dp.
-    let x1 = ((g.front_x - s.gap) / dp).floor() * dp;
+    // The rear edge on the water lattice: at the float's face (boom::placed_x) less the gap,
+    // rounded down to a lattice line.
+    let x00 = lattice_origin_x(c, g.front_x).unwrap_or(0.0);
+    let x1 = x00 + crate::setup::lattice_cells(g.front_x - s.gap - x00, dp) as Real * dp;
     let n = ((s.length / dp).round()).max(1.0);
     let x0 = x1 - n * dp;
     Some((
@@ -830,6 +861,57 @@ mod tests {
         assert!((tip.y - g.skirt_tip_z).abs() < 0.1);
         let e = format!("{:#}", at("bow").unwrap_err());
         assert!(e.contains("boom.tow_point") && e.contains("float"), "{e}");
+    }
+
+    /// The boom is put on the water's lattice, moved by at most dp/2, so that the last columns
+    /// of water and of the slick sit dp/2 from the float's front face wherever `boom.x` is.
+    #[test]
+    fn the_float_face_is_on_the_water_lattice() -> Result<()> {
+        for dp in [0.04, 0.05, 0.06] {
+            for x in [3.8, 3.77, 3.813, 3.8251] {
+                let sets = vec![
+                    format!("dp={dp}"),
+                    format!("boom.x={x}"),
+                    "geometry.relax=0".to_string(),
+                ];
+                let c = crate::case::load(&crate::case::source("boom-short")?, &sets)?;
+                let (_, g) = boom_body(&c)?.unwrap();
+                let placed = 0.5 * (g.front_x + g.rear_x);
+                assert!(
+                    (placed - x).abs() <= 0.5 * dp + 1e-12,
+                    "dp {dp}, x {x}: {placed}"
+                );
+                let k = g.front_x / dp;
+                assert!(
+                    (k - k.round()).abs() < 1e-9,
+                    "dp {dp}, x {x}: face {}",
+                    g.front_x
+                );
+                let s = crate::setup::build(&c)?;
+                let p = &s.particles;
+                let (oil, water) = (
+                    c.phase_index(&c.oil).unwrap(),
+                    c.phase_index("water").unwrap(),
+                );
+                let last = |phase: u8| {
+                    (0..p.pos.len())
+                        .filter(|&i| {
+                            p.kind[i] == sph::particles::Kind::Fluid && p.phase[i] == phase
+                        })
+                        .filter(|&i| p.pos[i].x < g.front_x && p.pos[i].y > g.float_bottom)
+                        .map(|i| p.pos[i].x)
+                        .fold(Real::NEG_INFINITY, Real::max)
+                };
+                for (what, x_last) in [("oil", last(oil)), ("water", last(water))] {
+                    assert!(
+                        (g.front_x - x_last - 0.5 * dp).abs() < 1e-9,
+                        "dp {dp}, x {x}: the last {what} column at {x_last}, the face at {}",
+                        g.front_x
+                    );
+                }
+            }
+        }
+        Ok(())
     }
 
     /// The V^(2/3) law from the balance itself: for heavy oil (950 against 1000) under

@@ -501,7 +501,7 @@ fn real_main(cli: Cli) -> Result<()> {
             if let (Some(b), Some((_, g))) = (&c.boom, boomsph::boom::boom_body(&c)?) {
                 let skirt = if b.kind == "custom" {
                     let tip = g.centre_line.last().copied().unwrap_or_default();
-                    let dx = tip.x - b.x;
+                    let dx = tip.x - 0.5 * (g.front_x + g.rear_x);
                     format!(
                         "custom skirt of {} segments reaching {} m below the float, its tip {} m {} of the float's centre",
                         b.skirt.len(),
@@ -534,6 +534,18 @@ fn real_main(cli: Cli) -> Result<()> {
                     g4(b.ramp),
                     b.heave,
                     b.pitch
+                );
+                let placed = 0.5 * (g.front_x + g.rear_x);
+                println!(
+                    "boom at x = {} m, its float's front face at {} m on the water's lattice (boom.x = {} m{})",
+                    g4(placed),
+                    g4(g.front_x),
+                    g4(b.x),
+                    if (placed - b.x).abs() > 1e-9 {
+                        format!(", moved {:+.4} m so that the water and the slick start dp/2 from the face", placed - b.x)
+                    } else {
+                        String::new()
+                    }
                 );
                 if b.pitch_free() {
                     println!(
