@@ -1,11 +1,11 @@
 //! The containment outputs of a boom case: oil.csv (one row per output step), slick.csv (the
 //! slick's thickness profile) and the summary's `oil` metrics (retention length, failure step
-//! and how the oil escaped), from [`sph::containment`].
+//! and how the oil escaped), from [`crate::boom::metrics`].
 
+use crate::boom::metrics::{measure, thickness_profile, BoomFrame, OilParticle};
 use crate::boom::{BoomGeometry, BOOM_BODY};
 use crate::case::Case;
 use serde_json::{json, Value};
-use sph::containment::{measure, thickness_profile, BoomFrame, OilParticle};
 use sph::math::{Real, Vector};
 use sph::particles::Kind;
 use sph::solver::Solver;
@@ -20,6 +20,14 @@ escaped_mass_kg_per_m,on_skirt_fraction,shed_fraction,oil_bodies,gap_m";
 /// Column names of slick.csv.
 pub const SLICK_HEADER: &str = "time_s,x_m,thickness_m";
 
+/// How close (m) an oil particle must come to a boom particle for its body of oil to count as
+/// held against the boom: the kernel's reach 2h (the boom's particles act on it), or
+/// `slick.cluster_radius` dp if that is larger. A slick that a wave or a film of water holds a
+/// spacing or two off the float is still held (docs/boom.md, "Metrics").
+pub fn contact_radius(c: &Case, sl: &crate::boom::Slick) -> Real {
+    (2.0 * c.physics.coefh * 2f64.sqrt() * c.dp).max(sl.cluster_radius * c.dp)
+}
+
 /// What the oil outputs need to know about a boom case.
 pub struct OilProbe {
     geom: BoomGeometry,
@@ -28,6 +36,7 @@ pub struct OilProbe {
     phase: u8,
     dp: Real,
     radius: Real,
+    contact: Real,
     bin: Real,
 }
 
@@ -49,6 +58,7 @@ impl OilProbe {
             phase: c.phase_index(&c.oil).expect("validated oil"),
             dp: c.dp,
             radius: sl.cluster_radius * c.dp,
+            contact: contact_radius(c, sl),
             bin: 2.0 * c.dp,
         }))
     }
@@ -85,7 +95,7 @@ impl OilProbe {
             skirt_rear_x: rear.x,
             float_bottom: bottom.y,
         };
-        let m = measure(&oil, &frame, self.dp, self.radius, self.bin);
+        let m = measure(&oil, &frame, self.dp, self.radius, self.contact, self.bin);
         let t = s.time();
         let frac = |x: Real| {
             if m.total_mass > 0.0 {

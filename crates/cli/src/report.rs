@@ -246,20 +246,23 @@ pub fn report(run: &Path) -> Result<String> {
                 vec![s],
             )?;
         }
-        // The open water between the float and the oil: past about (cluster_radius - 1) dp the
-        // slick is not counted as held and the retention length reads 0 (docs/boom.md).
+        // The open water between the float and the oil: past about the contact radius less dp
+        // (the kernel's reach 2h, or the cluster radius if larger) the slick is not counted as
+        // held and the retention length reads 0 (docs/boom.md).
         if let Some(g) = t
             .series("time_s", "gap_m", "open water", 0, 1.0, 0.0)
             // (No oil ahead of the float at any output: no figure, not a line at the limit.)
             .filter(|g| !g.points.is_empty())
         {
-            let r = case.slick.as_ref().map_or(2.0, |s| s.cluster_radius);
+            let r = case
+                .slick
+                .as_ref()
+                .map_or(0.0, |s| crate::oil::contact_radius(&case, s) - case.dp);
             let limit = Series {
                 label: format!(
-                    "about where it stops counting as held: (slick.cluster_radius - 1) dp = {:.3} m",
-                    (r - 1.0) * case.dp
+                    "about where it stops counting as held (the contact radius less dp): {r:.3} m"
                 ),
-                points: g.points.iter().map(|p| (p.0, (r - 1.0) * case.dp)).collect(),
+                points: g.points.iter().map(|p| (p.0, r)).collect(),
                 line: true,
                 colour: 1,
             };

@@ -251,7 +251,7 @@ pub fn dam_break_body_front(run: &Path) -> Result<(Vec<f64>, Vec<f64>)> {
         if pos.is_empty() {
             continue;
         }
-        let labels = sph::containment::clusters(&pos, 2.0 * case.dp);
+        let labels = crate::boom::metrics::clusters(&pos, 2.0 * case.dp);
         let groups = labels.iter().map(|&l| l as usize + 1).max().unwrap_or(0);
         let mut count = vec![0usize; groups];
         for &l in &labels {

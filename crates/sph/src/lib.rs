@@ -9,7 +9,6 @@
 
 pub mod bodies;
 pub mod boundary;
-pub mod containment;
 pub mod eos;
 pub mod forces;
 pub mod integrate;

@@ -3,7 +3,7 @@
 //! oil that has escaped behind the skirt (under it or over the float). Pure functions of
 //! positions, so that they can be tested on particle sets with a known answer.
 
-use crate::math::{Real, Vector};
+use sph::math::{Real, Vector};
 use std::collections::HashMap;
 
 /// Labels of the connected groups of `pos`: two points closer than `radius` (m) share a label.
@@ -87,8 +87,8 @@ pub struct OilMetrics {
     pub total_mass: Real,
     /// Oil in the body held against the boom (kg/m).
     pub retained_mass: Real,
-    /// From the float's front face to the retained body's far edge (m); 0 when no oil touches
-    /// the boom.
+    /// From the float's front face to the retained body's far edge (m); 0 when no oil is within
+    /// the contact radius of the boom.
     pub retention_length: Real,
     /// x of the retained body's far edge: its farthest particle's centre less dp/2 (m).
     pub far_edge_x: Option<Real>,
@@ -110,8 +110,8 @@ pub struct OilMetrics {
     pub bodies: usize,
     /// Open water between the float's front face and the nearest oil not yet escaped (m): the
     /// face's x less the foremost such particle's centre and dp/2, at least 0; None without oil
-    /// in front of the skirt. A slick held off the float by more than the cluster radius has a
-    /// retention length of 0 and a gap that says how far off it is.
+    /// in front of the skirt. A slick held off the float by more than the contact radius (less
+    /// dp) has a retention length of 0 and a gap that says how far off it is.
     pub gap: Option<Real>,
 }
 
@@ -128,13 +128,17 @@ pub fn thickness_profile(oil: &[OilParticle], bin: Real) -> Vec<(Real, Real)> {
 }
 
 /// Measures the oil against the boom. `radius` (m) joins oil particles into bodies and decides
-/// which body touches the boom; `bin` (m) is the width of the thickness bins; `dp` (m) is the
-/// particle spacing (a particle's centre lies dp/2 inside the oil's edge).
+/// which oil runs down the skirt; a body is held against the boom when one of its particles is
+/// closer than `contact` (m) to a boom particle (in the program, the kernel's reach 2h or
+/// `radius` if larger: the boom's particles act on it); `bin` (m) is the width of the
+/// thickness bins; `dp` (m) is the particle spacing (a particle's centre lies dp/2 inside the
+/// oil's edge).
 pub fn measure(
     oil: &[OilParticle],
     boom: &BoomFrame,
     dp: Real,
     radius: Real,
+    contact: Real,
     bin: Real,
 ) -> OilMetrics {
     let mut m = OilMetrics {
@@ -166,20 +170,22 @@ pub fn measure(
         .iter()
         .max()
         .map_or(0, |l| *l as usize + 1);
-    // Boom particles in a hash, for "within radius of the boom" and "of the skirt".
-    let cell = |p: Vector| ((p.x / radius).floor() as i64, (p.y / radius).floor() as i64);
+    // Boom particles in a hash, for "within contact of the boom" and "within radius of the
+    // skirt".
+    let size = radius.max(contact);
+    let cell = |p: Vector| ((p.x / size).floor() as i64, (p.y / size).floor() as i64);
     let mut grid: HashMap<(i64, i64), Vec<Vector>> = HashMap::new();
     for b in boom.particles {
         grid.entry(cell(*b)).or_default().push(*b);
     }
-    let near = |p: Vector, skirt_only: bool| {
+    let near = |p: Vector, skirt_only: bool, r: Real| {
         let (cx, cz) = cell(p);
         (-1..=1).any(|dx| {
             (-1..=1).any(|dz| {
                 grid.get(&(cx + dx, cz + dz)).is_some_and(|l| {
                     l.iter().any(|b| {
                         (!skirt_only || b.y < boom.float_bottom)
-                            && (*b - p).length_squared() < radius * radius
+                            && (*b - p).length_squared() < r * r
                     })
                 })
             })
@@ -187,11 +193,11 @@ pub fn measure(
     };
     let mut touching = std::collections::BTreeSet::new();
     for (k, o) in front.iter().enumerate() {
-        if near(o.pos, false) {
+        if near(o.pos, false, contact) {
             touching.insert(labels[k]);
         }
         if o.pos.y < boom.float_bottom {
-            if near(o.pos, true) {
+            if near(o.pos, true, radius) {
                 m.on_skirt_mass += o.mass;
             } else {
                 m.shed_mass += o.mass;
@@ -266,7 +272,7 @@ mod tests {
     #[test]
     fn retention_length_of_a_known_slick() {
         let b = boom_particles();
-        let m = measure(&slick(40, 2), &frame(&b), DP, 2.0 * DP, 2.0 * DP);
+        let m = measure(&slick(40, 2), &frame(&b), DP, 2.0 * DP, 2.0 * DP, 2.0 * DP);
         assert!(
             (m.retention_length - 0.8).abs() < 1e-12,
             "{}",
@@ -293,7 +299,7 @@ mod tests {
             mass: 1.0,
             volume: DP * DP,
         });
-        let m = measure(&oil, &frame(&b), DP, 2.0 * DP, 2.0 * DP);
+        let m = measure(&oil, &frame(&b), DP, 2.0 * DP, 2.0 * DP, 2.0 * DP);
         assert!((m.retention_length - 0.8).abs() < 1e-12);
         assert_eq!(m.bodies, 2);
         let away: Vec<OilParticle> = slick(40, 1)
@@ -303,14 +309,46 @@ mod tests {
                 o
             })
             .collect();
-        let m = measure(&away, &frame(&b), DP, 2.0 * DP, 2.0 * DP);
+        let m = measure(&away, &frame(&b), DP, 2.0 * DP, 2.0 * DP, 2.0 * DP);
         assert_eq!(m.retention_length, 0.0);
         assert_eq!(m.far_edge_x, None);
         // The gap says how far off it is: 5 dp; 0 for the slick against the face.
         assert!((m.gap.unwrap() - 5.0 * DP).abs() < 1e-12, "{:?}", m.gap);
-        let m = measure(&slick(40, 1), &frame(&b), DP, 2.0 * DP, 2.0 * DP);
+        let m = measure(&slick(40, 1), &frame(&b), DP, 2.0 * DP, 2.0 * DP, 2.0 * DP);
         assert_eq!(m.gap, Some(0.0));
-        assert_eq!(measure(&[], &frame(&b), DP, 2.0 * DP, 2.0 * DP).gap, None);
+        assert_eq!(
+            measure(&[], &frame(&b), DP, 2.0 * DP, 2.0 * DP, 2.0 * DP).gap,
+            None
+        );
+    }
+
+    /// A slick standing 1.25 dp off the float (a wave opened the water between them for an
+    /// output, as in the paper's tank at dp = 0.06 m) is held within the kernel's reach
+    /// (contact 2h = 3.39 dp at coefh 1.2: centres 2.25 dp apart), with its length from the
+    /// face; with contact 2 dp it is not; 5 dp off it is not held at either.
+    #[test]
+    fn a_slick_within_the_kernel_of_the_boom_is_held() {
+        let b = boom_particles();
+        let off = |d: Real| -> Vec<OilParticle> {
+            slick(40, 1)
+                .into_iter()
+                .map(|mut o| {
+                    o.pos.x -= d * DP;
+                    o
+                })
+                .collect()
+        };
+        let reach = 2.0 * 1.2 * 2f64.sqrt() * DP;
+        let m = measure(&off(1.25), &frame(&b), DP, 2.0 * DP, reach, 2.0 * DP);
+        assert!(
+            (m.retention_length - (0.8 + 1.25 * DP)).abs() < 1e-12,
+            "{m:?}"
+        );
+        assert!((m.gap.unwrap() - 1.25 * DP).abs() < 1e-12);
+        let m = measure(&off(1.25), &frame(&b), DP, 2.0 * DP, 2.0 * DP, 2.0 * DP);
+        assert_eq!((m.retention_length, m.far_edge_x), (0.0, None));
+        let m = measure(&off(5.0), &frame(&b), DP, 2.0 * DP, reach, 2.0 * DP);
+        assert_eq!(m.retention_length, 0.0);
     }
 
     /// Oil behind the skirt is escaped: 10 of 40 particles give 25%; those below the float's
@@ -326,7 +364,7 @@ mod tests {
                 volume: DP * DP,
             });
         }
-        let m = measure(&oil, &frame(&b), DP, 2.0 * DP, 2.0 * DP);
+        let m = measure(&oil, &frame(&b), DP, 2.0 * DP, 2.0 * DP, 2.0 * DP);
         assert!((m.escaped_fraction - 0.25).abs() < 1e-12);
         assert!((m.retention_length - 0.6).abs() < 1e-12);
         let drop = |x: Real, z: Real| OilParticle {
@@ -338,6 +376,7 @@ mod tests {
             &[drop(5.0 - 0.5 * DP, 1.5), drop(4.5, 1.5)],
             &frame(&b),
             DP,
+            2.0 * DP,
             2.0 * DP,
             2.0 * DP,
         );
