@@ -45,17 +45,21 @@ pub fn lattice_origin_x(c: &Case, x: Real) -> Option<Real> {
 }
 
 /// The x (m) of the float's centre as built: `boom.x` moved by at most dp/2 so that the float's
-/// front face lies on a line of the water's lattice ([`lattice_origin_x`] plus a whole number of
-/// dp). The water's and the slick's last columns then sit dp/2 from the face, as fluid does at a
-/// wall, whatever `boom.x` is; without it they started 0.5 to 1.5 dp off, by how the face fell
-/// on the lattice (docs/boom.md, "The slick"). `boom.x` as set where no fluid box spans it.
+/// particles lie on the water's lattice (their columns dp/2 either side of its lines,
+/// [`lattice_origin_x`] plus whole numbers of dp). The water's and the slick's last columns then
+/// sit one spacing from the float's first, as in one lattice, whatever `boom.x` is; where the
+/// float is a whole number of dp wide its front face is a lattice line, dp/2 from both. Without
+/// it they started 0.5 to 1.5 dp from the face, by how it fell on the lattice (docs/boom.md,
+/// "The slick"). `boom.x` as set where no fluid box spans it.
 pub fn placed_x(c: &Case, b: &Boom) -> Real {
     let Some(x0) = lattice_origin_x(c, b.x) else {
         return b.x;
     };
-    let face = b.x - 0.5 * b.float_width;
-    let k = ((face - x0) / c.dp).round();
-    b.x + (x0 + k * c.dp - face)
+    // The float's lattice is round(width / dp) columns centred on x (skirt::geometry).
+    let nx = (b.float_width / c.dp).round().max(1.0);
+    let edge = b.x - 0.5 * nx * c.dp;
+    let k = ((edge - x0) / c.dp).round();
+    b.x + (x0 + k * c.dp - edge)
 }
 
 /// Name of the boom's body in bodies.csv.
@@ -250,10 +254,12 @@ mod tests {
         assert!(e.contains("boom.tow_point") && e.contains("float"), "{e}");
     }
 
-    /// The boom is put on the water's lattice, moved by at most dp/2, so that the last columns
-    /// of water and of the slick sit dp/2 from the float's front face wherever `boom.x` is.
+    /// The boom is put on the water's lattice, moved by at most dp/2: the float's particle
+    /// columns on the lattice's centres, the last columns of water and of the slick one spacing
+    /// before its first, wherever `boom.x` is; dp/2 from the face where the float (0.30 m) is a
+    /// whole number of dp (0.05 and 0.06 m), 0.75 dp where it is 7.5 dp (0.04 m: 8 columns).
     #[test]
-    fn the_float_face_is_on_the_water_lattice() -> Result<()> {
+    fn the_boom_is_on_the_water_lattice() -> Result<()> {
         for dp in [0.04, 0.05, 0.06] {
             for x in [3.8, 3.77, 3.813, 3.8251] {
                 let sets = vec![
@@ -268,10 +274,22 @@ mod tests {
                     (placed - x).abs() <= 0.5 * dp + 1e-12,
                     "dp {dp}, x {x}: {placed}"
                 );
-                let k = g.front_x / dp;
+                let first = g
+                    .particles
+                    .iter()
+                    .filter(|q| q.y > g.float_bottom)
+                    .map(|q| q.x)
+                    .fold(Real::INFINITY, Real::min);
+                let k = first / dp - 0.5;
                 assert!(
                     (k - k.round()).abs() < 1e-9,
-                    "dp {dp}, x {x}: face {}",
+                    "dp {dp}, x {x}: the float's first column at {first}"
+                );
+                let whole = (0.30 / dp - (0.30 / dp).round()).abs() < 1e-9;
+                assert_eq!(
+                    (first - g.front_x - 0.5 * dp).abs() < 1e-9,
+                    whole,
+                    "dp {dp}, x {x}: face {}, first column {first}",
                     g.front_x
                 );
                 let s = crate::setup::build(&c)?;
@@ -291,9 +309,8 @@ mod tests {
                 };
                 for (what, x_last) in [("oil", last(oil)), ("water", last(water))] {
                     assert!(
-                        (g.front_x - x_last - 0.5 * dp).abs() < 1e-9,
-                        "dp {dp}, x {x}: the last {what} column at {x_last}, the face at {}",
-                        g.front_x
+                        (first - x_last - dp).abs() < 1e-9,
+                        "dp {dp}, x {x}: the last {what} column at {x_last}, the float's first at {first}"
                     );
                 }
             }

@@ -537,12 +537,12 @@ fn real_main(cli: Cli) -> Result<()> {
                 );
                 let placed = 0.5 * (g.front_x + g.rear_x);
                 println!(
-                    "boom at x = {} m, its float's front face at {} m on the water's lattice (boom.x = {} m{})",
+                    "boom at x = {} m, its float's particles on the water's lattice, its front face at {} m (boom.x = {} m{})",
                     g4(placed),
                     g4(g.front_x),
                     g4(b.x),
                     if (placed - b.x).abs() > 1e-9 {
-                        format!(", moved {:+.4} m so that the water and the slick start dp/2 from the face", placed - b.x)
+                        format!(", moved {:+.4} m so that the water and the slick start one spacing from the float's particles", placed - b.x)
                     } else {
                         String::new()
                     }
