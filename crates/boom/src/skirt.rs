@@ -287,6 +287,10 @@ pub struct BoomGeometry {
     pub front_x: Real,
     /// Float's rear face x (m).
     pub rear_x: Real,
+    /// Float's width and height as its particles make it: whole numbers of dp (m).
+    pub float_width: Real,
+    /// Float's height as represented (m), see `float_width`.
+    pub float_height: Real,
     /// Float's bottom z (m).
     pub float_bottom: Real,
     /// Largest x of the skirt's outline: oil beyond it has passed the skirt (m).
@@ -391,7 +395,16 @@ pub fn clip_below(poly: &[Vector], level: Real) -> Vec<Vector> {
 /// through `boomsph::boom::boom_body`, which first puts it on the water's lattice).
 pub fn geometry(b: &Boom, dp: Real, waterline: Real, rho_water: Real) -> BoomGeometry {
     let draft = b.draft();
-    let (w, hf) = (b.float_width, b.float_height);
+    // The float as its particles make it: a whole number of dp each way (round(width / dp)
+    // columns, round(height / dp) rows, at least one), centred on x, its bottom at the draft.
+    // Its outline, and so the mass, the mDBC faces and the fluid left out at set-up, are that
+    // rectangle's: a float 7.5 dp wide drawn as 8 columns but weighed as 7.5 floated 6-7% high
+    // (docs/boom.md, "The boom's discrete buoyancy").
+    let (nx, nz) = (
+        ((b.float_width / dp).round() as usize).max(1),
+        ((b.float_height / dp).round() as usize).max(1),
+    );
+    let (w, hf) = (nx as Real * dp, nz as Real * dp);
     let zb = waterline - draft;
     let (xl, xr) = (b.x - 0.5 * w, b.x + 0.5 * w);
     let rows = ((b.skirt_thickness / dp).round() as usize).max(2);
@@ -408,19 +421,13 @@ pub fn geometry(b: &Boom, dp: Real, waterline: Real, rho_water: Real) -> BoomGeo
         Vector::new(xr, zb + hf),
         Vector::new(xl, zb + hf),
     ]);
-    // The float: a lattice centred in the rectangle.
+    // The float: its lattice fills the rectangle.
     let mut particles = Vec::new();
-    let (nx, nz) = (
-        ((w / dp).round() as usize).max(1),
-        ((hf / dp).round() as usize).max(1),
-    );
-    let x0 = b.x - 0.5 * nx as Real * dp;
-    let z0 = zb + 0.5 * (hf - nz as Real * dp);
     for i in 0..nx {
         for j in 0..nz {
             particles.push(Vector::new(
-                x0 + (i as Real + 0.5) * dp,
-                z0 + (j as Real + 0.5) * dp,
+                xl + (i as Real + 0.5) * dp,
+                zb + (j as Real + 0.5) * dp,
             ));
         }
     }
@@ -452,6 +459,8 @@ pub fn geometry(b: &Boom, dp: Real, waterline: Real, rho_water: Real) -> BoomGeo
         waterline,
         front_x: xl,
         rear_x: xr,
+        float_width: w,
+        float_height: hf,
         float_bottom: zb,
         skirt_rear_x,
         skirt_tip_z,

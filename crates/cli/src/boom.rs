@@ -55,7 +55,8 @@ pub fn placed_x(c: &Case, b: &Boom) -> Real {
     let Some(x0) = lattice_origin_x(c, b.x) else {
         return b.x;
     };
-    // The float's lattice is round(width / dp) columns centred on x (skirt::geometry).
+    // The float is round(width / dp) columns centred on x, its faces dp/2 outside its first
+    // and last (skirt::geometry).
     let nx = (b.float_width / c.dp).round().max(1.0);
     let edge = b.x - 0.5 * nx * c.dp;
     let k = ((edge - x0) / c.dp).round();
@@ -140,7 +141,7 @@ pub fn boom_body(c: &Case) -> Result<Option<(Body, BoomGeometry)>> {
         tow_point: match b.tow_point.as_str() {
             "float" => Some([
                 0.5 * (g.front_x + g.rear_x),
-                g.float_bottom + 0.5 * b.float_height,
+                g.float_bottom + 0.5 * g.float_height,
             ]),
             "foot" => g.centre_line.last().map(|p| [p.x, p.y]),
             _ => None,
@@ -255,9 +256,9 @@ mod tests {
     }
 
     /// The boom is put on the water's lattice, moved by at most dp/2: the float's particle
-    /// columns on the lattice's centres, the last columns of water and of the slick one spacing
-    /// before its first, wherever `boom.x` is; dp/2 from the face where the float (0.30 m) is a
-    /// whole number of dp (0.05 and 0.06 m), 0.75 dp where it is 7.5 dp (0.04 m: 8 columns).
+    /// columns on the lattice's centres, its face (whole numbers of dp: 8 columns, 0.32 m, at
+    /// dp = 0.04) dp/2 before the first, and the last columns of water and of the slick dp/2
+    /// before the face, wherever `boom.x` is.
     #[test]
     fn the_boom_is_on_the_water_lattice() -> Result<()> {
         for dp in [0.04, 0.05, 0.06] {
@@ -285,10 +286,11 @@ mod tests {
                     (k - k.round()).abs() < 1e-9,
                     "dp {dp}, x {x}: the float's first column at {first}"
                 );
-                let whole = (0.30 / dp - (0.30 / dp).round()).abs() < 1e-9;
-                assert_eq!(
+                // The float is whole numbers of dp (0.32 m at dp = 0.04), its face dp/2 out.
+                let cols = (0.30 / dp).round();
+                assert!((g.float_width - cols * dp).abs() < 1e-12, "dp {dp}");
+                assert!(
                     (first - g.front_x - 0.5 * dp).abs() < 1e-9,
-                    whole,
                     "dp {dp}, x {x}: face {}, first column {first}",
                     g.front_x
                 );

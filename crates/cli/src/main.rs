@@ -525,8 +525,8 @@ fn real_main(cli: Cli) -> Result<()> {
                 println!(
                     "boom type {}: float {} x {} m at draft {} m, {skirt}, {} rows of particles = {} m thick; towed at {} m/s toward -x after a {} s ramp, heave {}, pitch {}",
                     b.kind,
-                    g4(b.float_width),
-                    g4(b.float_height),
+                    g4(g.float_width),
+                    g4(g.float_height),
                     g4(b.draft()),
                     g.rows,
                     g4(g.thickness),

@@ -202,6 +202,7 @@ pub fn report(run: &Path) -> Result<String> {
         crate::output::plural(summary["threads"].as_u64().unwrap_or(0))
     );
     if let Some(b) = &case.boom {
+        let g = crate::boom::boom_body(&case)?.map(|(_, g)| g);
         let _ = writeln!(
             md,
             "Boom type {}, towed at {} m/s, {}; oil `{}`; float {} x {} m at draft {} m; skirt {} m (H1 = {:.3} m).\n",
@@ -217,8 +218,8 @@ pub fn report(run: &Path) -> Result<String> {
                 "calm water"
             },
             case.oil,
-            b.float_width,
-            b.float_height,
+            g.as_ref().map_or(b.float_width, |g| g.float_width),
+            g.as_ref().map_or(b.float_height, |g| g.float_height),
             b.draft(),
             b.skirt_height,
             b.upper_height()

@@ -795,26 +795,21 @@ pub fn build(c: &Case) -> Result<Setup> {
         // estimate: the mass, doubled by the water moving with it (boom-short: 2 s measured,
         // 1.8 s by this), over the stiffness rho g W.
         let b = c.boom.as_ref().expect("boom");
-        // The float's lattice is a whole number of dp each way (boom::geometry), centred on the
-        // set rectangle; the mass is the set rectangle's.
-        let whole = |x: Real| ((x / dp).round().max(1.0)) * dp;
-        let (fw, fh) = (whole(b.float_width), whole(b.float_height));
-        if !b.settled_mass
-            && ((fw - b.float_width).abs() > 1e-9 || (fh - b.float_height).abs() > 1e-9)
+        // The float is a whole number of dp each way (boom::skirt::geometry).
+        if (g.float_width - b.float_width).abs() > 1e-9
+            || (g.float_height - b.float_height).abs() > 1e-9
         {
             warnings.push(format!(
-                "boom: the float ({} x {} m) is {:.3} x {:.3} dp, not a whole number: its particles make it {} x {} m, its bottom {} m {}, but its mass is the set float's: from this alone the discrete fluid's lift is {:+.1}% off its weight, and it floats off its draft (more has been measured, from other causes too: docs/boom.md); `--set time.settle=1 --set boom.settled_mass=true` takes the mass from the boom held at its draft instead",
+                "boom: the float ({} x {} m) is {:.3} x {:.3} dp, not a whole number: it is represented as {} x {} m ({} x {} particles), its bottom at the draft ({} m), and its outline, mass and loads are that float's; a dp that divides the float's size keeps it as set",
                 len(b.float_width),
                 len(b.float_height),
                 b.float_width / dp,
                 b.float_height / dp,
-                len(fw),
-                len(fh),
-                len((0.5 * (fh - b.float_height)).abs()),
-                if fh > b.float_height { "lower" } else { "higher" },
-                100.0 * (fw * (b.draft() + 0.5 * (fh - b.float_height)) - b.float_width * b.draft())
-                    / g.mass
-                    * crate::boom::water_density(c)
+                len(g.float_width),
+                len(g.float_height),
+                (g.float_width / dp).round(),
+                (g.float_height / dp).round(),
+                len(b.draft())
             ));
         }
         if b.pitch_free() {

@@ -350,14 +350,16 @@ fn bad_boom_settings_are_rejected_with_clear_messages() {
     );
     assert_eq!(code, 0, "{out}");
     assert!(!out.contains("taken from settling"), "{out}");
-    // A float that is not a whole number of dp each way is made larger by its lattice: said.
+    // A float that is not a whole number of dp each way is represented as the whole-dp float
+    // its lattice makes: said, and that float is the one described.
     let (code, out) = boomsph(&["check", "boom-short", "--set", "dp=0.04"], &dir);
     assert_eq!(code, 0, "{out}");
     assert!(
-        out.contains("7.500 x 7.500 dp") && out.contains("0.3200 x 0.3200 m"),
+        out.contains("7.500 x 7.500 dp")
+            && out.contains("represented as 0.3200 x 0.3200 m (8 x 8 particles)"),
         "{out}"
     );
-    assert!(out.contains("boom.settled_mass=true"), "{out}");
+    assert!(out.contains("float 0.32 x 0.32 m at draft 0.15 m"), "{out}");
     let (code, out) = boomsph(&["check", "boom-short", "--set", "boom.type=F"], &dir);
     assert_eq!(code, 1, "{out}");
     assert!(
