@@ -178,6 +178,15 @@ impl Boom {
         self.pitch == "free"
     }
 
+    /// The float's particles at spacing `dp` (m): (columns, rows) = round(width / dp),
+    /// round(height / dp), at least one each; the float is that many dp wide and high.
+    pub fn float_cells(&self, dp: Real) -> (usize, usize) {
+        (
+            ((self.float_width / dp).round() as usize).max(1),
+            ((self.float_height / dp).round() as usize).max(1),
+        )
+    }
+
     /// Effective draft (m).
     pub fn draft(&self) -> f64 {
         self.draft.unwrap_or(0.5 * self.float_height)
@@ -400,10 +409,7 @@ pub fn geometry(b: &Boom, dp: Real, waterline: Real, rho_water: Real) -> BoomGeo
     // Its outline, and so the mass, the mDBC faces and the fluid left out at set-up, are that
     // rectangle's: a float 7.5 dp wide drawn as 8 columns but weighed as 7.5 floated 6-7% high
     // (docs/boom.md, "The boom's discrete buoyancy").
-    let (nx, nz) = (
-        ((b.float_width / dp).round() as usize).max(1),
-        ((b.float_height / dp).round() as usize).max(1),
-    );
+    let (nx, nz) = b.float_cells(dp);
     let (w, hf) = (nx as Real * dp, nz as Real * dp);
     let zb = waterline - draft;
     let (xl, xr) = (b.x - 0.5 * w, b.x + 0.5 * w);

@@ -57,8 +57,7 @@ pub fn placed_x(c: &Case, b: &Boom) -> Real {
     };
     // The float is round(width / dp) columns centred on x, its faces dp/2 outside its first
     // and last (skirt::geometry).
-    let nx = (b.float_width / c.dp).round().max(1.0);
-    let edge = b.x - 0.5 * nx * c.dp;
+    let edge = b.x - 0.5 * b.float_cells(c.dp).0 as Real * c.dp;
     let k = ((edge - x0) / c.dp).round();
     b.x + (x0 + k * c.dp - edge)
 }

@@ -83,6 +83,11 @@ pub struct Case {
 }
 
 impl Case {
+    /// The smoothing length h = coefh sqrt(2) dp (m); the kernel reaches 2h.
+    pub fn smoothing_length(&self) -> f64 {
+        self.physics.coefh * 2f64.sqrt() * self.dp
+    }
+
     /// The phase index particles of fluid `name` carry: its position among the case's fluids
     /// (in `fluids` order), which is also the order of the solver's phase table.
     pub fn phase_index(&self, name: &str) -> Option<u8> {

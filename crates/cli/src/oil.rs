@@ -25,7 +25,7 @@ pub const SLICK_HEADER: &str = "time_s,x_m,thickness_m";
 /// `slick.cluster_radius` dp if that is larger. A slick that a wave or a film of water holds a
 /// spacing or two off the float is still held (docs/boom.md, "Metrics").
 pub fn contact_radius(c: &Case, sl: &crate::boom::Slick) -> Real {
-    (2.0 * c.physics.coefh * 2f64.sqrt() * c.dp).max(sl.cluster_radius * c.dp)
+    (2.0 * c.smoothing_length()).max(sl.cluster_radius * c.dp)
 }
 
 /// What the oil outputs need to know about a boom case.

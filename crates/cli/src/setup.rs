@@ -724,7 +724,7 @@ pub fn build(c: &Case) -> Result<Setup> {
     let gmag = g.length();
     // The initial hydrostatic densities use gravity's downward component only.
     let g_down = (-g.y).max(0.0);
-    let h = c.physics.coefh * 2f64.sqrt() * dp;
+    let h = c.smoothing_length();
     // A fluid particle dp/2 from a wall face reaches 2h - dp/2 into the wall, where the layers'
     // centres lie at dp/2, 3 dp/2, ...: it needs every layer whose centre is within that reach,
     // ceil(2h/dp - 1) of them; fewer cut its kernel (a larger coefh needs thicker walls).
@@ -1053,7 +1053,7 @@ pub fn build(c: &Case) -> Result<Setup> {
     }
     // Fluid near a sloping or curved face (of a wall or a body) is off the walls' lattice: its
     // distance to the face is not an odd multiple of dp/2.
-    let h_est = c.physics.coefh * 2f64.sqrt() * dp;
+    let h_est = c.smoothing_length();
     let misfit = fluid_unique
         .iter()
         .filter(|(p, _)| {
