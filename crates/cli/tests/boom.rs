@@ -274,3 +274,35 @@ fn free_pitch_capsizes_without_ballast_and_not_with_it() {
         "{md}"
     );
 }
+
+/// The lift the particle water gives a boom held at its draft, against Archimedes (the water its
+/// outline displaces): boom B (the forward-bent fold, the largest excess before) in boom-short at
+/// dp = 0.08, 0.06 and 0.04 m, each held for 1 s of damped settling (the mass from settling is
+/// that lift over g, summary.json). Before the boom was put on the water's lattice and its float
+/// made a whole number of dp (2026-12-23) the excess was 11.6%, 9.9% and 6.5%; now 2.8%, 4.2%
+/// and 1.8% (docs/boom.md, "The boom's discrete buoyancy"). Tolerance 5%, the tolerance
+/// for a towed boom's draft applied to the lift: a regression guard for the set-up, not a
+/// convergence claim (the finest runs, dp = 0.02-0.03 m, are within 3%).
+#[test]
+fn a_boom_held_at_its_draft_is_lifted_by_its_displaced_water() {
+    for dp in ["0.08", "0.06", "0.04"] {
+        let sets = [
+            &*format!("dp={dp}"),
+            "boom.type=B",
+            "time.settle=1",
+            "boom.settled_mass=true",
+            "time.end=0.01",
+        ];
+        let c = common::builtin("boom-short", &sets);
+        let dir = common::run_dir(&format!("boom_lift_{dp}"));
+        let s = common::run_case(&c, &dir, 1, false);
+        let b = &s["bodies"]["boom"];
+        let excess =
+            b["mass_kg_per_m"].as_f64().unwrap() / b["case_mass_kg_per_m"].as_f64().unwrap() - 1.0;
+        assert!(
+            excess.abs() < 0.05,
+            "dp {dp}: lift {:+.1}% over Archimedes",
+            100.0 * excess
+        );
+    }
+}
