@@ -43,6 +43,10 @@ pub struct RunMeta {
     /// The bodies whose mass was taken from settling (`settled_mass`), applied again on resume.
     #[serde(default)]
     pub settled_masses: Vec<SettledMass>,
+    /// The builds (`boomsph::BUILD`) that advanced the run, in order: one unless it was
+    /// resumed by another build (empty in checkpoints written before builds were recorded).
+    #[serde(default)]
+    pub builds: Vec<String>,
 }
 
 /// A body's mass taken from settling.
@@ -271,6 +275,7 @@ mod tests {
                 mass: 30.0 + 1.0 / 3.0,
                 inertia: 0.1 / 3.0,
             }],
+            builds: vec!["0123456789ab".into(), crate::BUILD.into()],
         };
         let (s2, m2) = from_bytes(&to_bytes(&s, &m)).unwrap();
         assert_eq!(s, s2);

@@ -15,3 +15,8 @@ pub mod setup;
 pub mod sweep;
 pub mod validate;
 pub mod validate_bodies;
+
+/// The source this program was built from: the git commit (12 hex digits), with `+modified`
+/// when the tracked files differed from it at build time, or `unknown` (built outside a git
+/// checkout). Written to every run's `summary.json` and checkpoint.
+pub const BUILD: &str = env!("BOOMSPH_BUILD");

@@ -11,7 +11,12 @@ use std::sync::Arc;
 
 /// Oil-spill containment booms simulated with SPH.
 #[derive(Parser)]
-#[command(name = "boomsph", version, about, long_about = None)]
+#[command(
+    name = "boomsph",
+    version = concat!(env!("CARGO_PKG_VERSION"), " (", env!("BOOMSPH_BUILD"), ")"),
+    about,
+    long_about = None
+)]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,

@@ -376,7 +376,20 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
                 out.display()
             );
         }
-        let (state, meta) = checkpoint::load(&ckdir)?;
+        let (state, mut meta) = checkpoint::load(&ckdir)?;
+        if meta.builds.last().map(String::as_str) != Some(crate::BUILD) {
+            eprintln!(
+                "warning: --resume: the run in {} was advanced so far by build {}, this is build {}: its outputs will mix the two (summary.json lists both under `builds`); run it again without --resume for one build's results",
+                out.display(),
+                if meta.builds.is_empty() {
+                    "unknown (not recorded)".to_string()
+                } else {
+                    meta.builds.join(", then ")
+                },
+                crate::BUILD
+            );
+            meta.builds.push(crate::BUILD.to_string());
+        }
         if state.particles.len() != particles.len() {
             bail!(
                 "--resume: the checkpoint has {} particles, the case makes {}",
@@ -501,6 +514,7 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
             s,
             RunMeta {
                 settled_masses: settled,
+                builds: vec![crate::BUILD.to_string()],
                 ..RunMeta::default()
             },
         )
@@ -732,6 +746,8 @@ pub fn run(case: &Case, opts: &RunOptions) -> Result<RunReport> {
     let summary = json!({
         "program": "boomsph",
         "version": env!("CARGO_PKG_VERSION"),
+        "build": crate::BUILD,
+        "builds": meta.builds,
         "case": case.name,
         "status": status,
         "error": error,

@@ -343,7 +343,21 @@ pub fn sweep(s: &Sweep, opts: &SweepOptions) -> Result<String> {
                     let (cell, c) = (&all[k], &cases[k]);
                     let dir = opts.out.join(cell.label());
                     if finished(&dir, c) {
-                        eprintln!("{}: finished before, kept", cell.label());
+                        let builds = std::fs::read_to_string(dir.join("summary.json"))
+                            .ok()
+                            .and_then(|t| serde_json::from_str::<Value>(&t).ok())
+                            .map_or_else(Vec::new, |v| run_builds(&v));
+                        if builds == [crate::BUILD] {
+                            eprintln!("{}: finished before, kept", cell.label());
+                        } else {
+                            eprintln!(
+                                "{}: finished before by build {} (this is build {}), kept: delete {} to remake it with this build",
+                                cell.label(),
+                                builds.join(" then "),
+                                crate::BUILD,
+                                dir.display()
+                            );
+                        }
                         continue;
                     }
                     let resume = resumable(&dir, c);
@@ -421,6 +435,20 @@ struct Outcome {
     motion: Option<crate::report::BoomMotion>,
     /// The oil the run's particles carried at the start (m2 per metre).
     oil_volume: Option<f64>,
+    /// The builds that made the run, in order (`run_builds`).
+    builds: Vec<String>,
+}
+
+/// The builds (`boomsph::BUILD`) a run's summary says made it, in order; `unknown` for a run
+/// written before builds were recorded.
+fn run_builds(summary: &Value) -> Vec<String> {
+    match summary["builds"].as_array() {
+        Some(b) if !b.is_empty() => b
+            .iter()
+            .map(|x| x.as_str().unwrap_or("unknown").to_string())
+            .collect(),
+        _ => vec![summary["build"].as_str().unwrap_or("unknown").to_string()],
+    }
 }
 
 fn outcome(dir: &Path, case: &Case) -> Outcome {
@@ -448,6 +476,7 @@ fn outcome(dir: &Path, case: &Case) -> Outcome {
             .as_ref()
             .and_then(|b| crate::report::boom_motion(dir, b.ramp).ok().flatten()),
         oil_volume: v["phases"][&case.oil]["initial_volume_m2"].as_f64(),
+        builds: run_builds(&v),
     }
 }
 
@@ -499,7 +528,7 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
         .map(|(c, case)| outcome(&out.join(c.label()), case))
         .collect();
     let mut csv = String::from(
-        "run,boom,oil,speed_m_s,waves,dp_m,status,time_s,retention_length_m,retention_length_late_mean_m,escaped_fraction,failure_step,failure_time_s,failure_mode,reference_retention_length_m,retention_difference_rel,reference_failure_step,failure_step_difference,heave_mean_m,heave_lowest_m,tow_force_mean_N_per_m,skirt_load_heave_m,oil_volume_m2_per_m,reference_volume_scaled_m,retention_difference_volume_scaled_rel,pitch_mean_deg,pitch_largest_deg\n",
+        "run,boom,oil,speed_m_s,waves,dp_m,status,time_s,retention_length_m,retention_length_late_mean_m,escaped_fraction,failure_step,failure_time_s,failure_mode,reference_retention_length_m,retention_difference_rel,reference_failure_step,failure_step_difference,heave_mean_m,heave_lowest_m,tow_force_mean_N_per_m,skirt_load_heave_m,oil_volume_m2_per_m,reference_volume_scaled_m,retention_difference_volume_scaled_rel,pitch_mean_deg,pitch_largest_deg,build\n",
     );
     for ((c, o), case) in all.iter().zip(&outcomes).zip(cases) {
         let r = find_ref(c);
@@ -520,7 +549,7 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
         };
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{},{:.3},{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{:.3},{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             c.label(),
             c.boom,
             c.oil,
@@ -548,6 +577,7 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
             dscaled,
             opt(o.motion.map(|m| m.pitch_mean_deg), 1),
             opt(o.motion.map(|m| m.pitch_largest_deg), 1),
+            o.builds.join(" then "),
         );
     }
     crate::output::write_atomic(&out.join("results.csv"), csv.as_bytes())?;
@@ -569,6 +599,20 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
             (false, false) => format!("Each cell: ours (reference, {}).", s.reference_source),
         }
     );
+    let other: Vec<String> = all
+        .iter()
+        .zip(&outcomes)
+        .filter(|(_, o)| o.status != "not run" && o.builds != [crate::BUILD])
+        .map(|(c, o)| format!("{} ({})", c.label(), o.builds.join(" then ")))
+        .collect();
+    if !other.is_empty() {
+        let _ = writeln!(
+            md,
+            "**Runs made by another build than this one ({}):** {}. Delete a run's folder and run the sweep again to remake it with this build.\n",
+            crate::BUILD,
+            other.join(", ")
+        );
+    }
     for (name, segments) in &s.skirts {
         let _ = writeln!(
             md,

@@ -180,11 +180,13 @@ fn sweep_runs_the_matrix_once_and_tabulates_it() {
         csv.lines()
             .next()
             .unwrap()
-            .ends_with(",pitch_mean_deg,pitch_largest_deg"),
+            .ends_with(",pitch_mean_deg,pitch_largest_deg,build"),
         "{csv}"
     );
     for r in [a, c] {
         assert!(num(r, 25) == 0.0 && num(r, 26) == 0.0, "{r}");
+        // The build that made the run, last.
+        assert!(r.ends_with(&format!(",{}", boomsph::BUILD)), "{r}");
     }
     let md = std::fs::read_to_string(dir.join("sw/table.md")).unwrap();
     assert!(
@@ -212,6 +214,20 @@ fn sweep_runs_the_matrix_once_and_tabulates_it() {
     // Again: nothing is run a second time.
     let again = boomsph(&["sweep", "s.toml", "--out", "sw"], &dir);
     assert_eq!(again.matches("finished before, kept").count(), 2, "{again}");
+    // A run made by another build is kept, and both the log and table.md say so.
+    let sj = dir.join("sw/C-heavy-oil-0.30-calm/summary.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&sj).unwrap()).unwrap();
+    v["builds"] = serde_json::json!(["0123456789ab"]);
+    std::fs::write(&sj, v.to_string()).unwrap();
+    let again = boomsph(&["sweep", "s.toml", "--out", "sw"], &dir);
+    assert!(
+        again.contains("C-heavy-oil-0.30-calm: finished before by build 0123456789ab")
+            && again.matches("finished before, kept").count() == 1,
+        "{again}"
+    );
+    let md = std::fs::read_to_string(dir.join("sw/table.md")).unwrap();
+    assert!(md.contains("C-heavy-oil-0.30-calm (0123456789ab)"), "{md}");
     // A run that did not finish shows how far it got in table.md, not its metrics.
     let sj = dir.join("sw/A-heavy-oil-0.30-calm/summary.json");
     let mut v: serde_json::Value =

@@ -199,9 +199,24 @@ fn resume_continues_bit_for_bit() {
 
     // Stop at 0.03 s (as after a crash or Ctrl-C at an output time), then resume to 0.06 s.
     let d = common::run_dir("resume_split");
-    common::run_case(&coarse_dam_break(0.03, "mdbc"), &d, 2, false);
+    let first = common::run_case(&coarse_dam_break(0.03, "mdbc"), &d, 2, false);
+    assert_eq!(first["build"], boomsph::BUILD);
+    assert_eq!(first["builds"], serde_json::json!([boomsph::BUILD]));
+    // As if another build had written the checkpoint: the resumed run says it mixes the two.
+    let (state, mut meta) = boomsph::checkpoint::load(&d.join("checkpoint")).unwrap();
+    assert_eq!(meta.builds, [boomsph::BUILD]);
+    meta.builds = vec!["0123456789ab".into()];
+    std::fs::write(
+        d.join("checkpoint/state.bin"),
+        boomsph::checkpoint::to_bytes(&state, &meta),
+    )
+    .unwrap();
     let resumed = common::run_case(&full, &d, 2, true);
     assert_eq!(resumed["status"], "finished");
+    assert_eq!(
+        resumed["builds"],
+        serde_json::json!(["0123456789ab", boomsph::BUILD])
+    );
 
     let (a, ma) = boomsph::checkpoint::load(&d_full.join("checkpoint")).unwrap();
     let (b, mb) = boomsph::checkpoint::load(&d.join("checkpoint")).unwrap();
