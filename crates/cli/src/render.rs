@@ -63,7 +63,8 @@ fn scene_of(c: &crate::case::Case, window: &str) -> Result<Scene> {
                 length.min(3.0) + 0.5,
                 0.8,
                 b.draft() + b.skirt_height + 0.3,
-                b.float_height + 0.3,
+                // The float as its particles represent it (a whole number of dp).
+                b.float_cells(c.dp).1 as f64 * c.dp + 0.3,
             ));
         }
     } else if window == "boom" {
