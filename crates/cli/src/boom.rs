@@ -22,15 +22,10 @@ pub fn lattice_water_level(c: &Case, x: Real) -> Option<Real> {
 /// The column of still water at `x` (m): (the lowest bottom, the highest lattice top) of the
 /// fluid boxes that span `x`, both in m; the top as in [`lattice_water_level`].
 pub fn lattice_water_column(c: &Case, x: Real) -> Option<(Real, Real)> {
-    c.geometry
-        .fluid
-        .iter()
-        .filter_map(|f| match f {
-            FluidShape::Box { min, max, .. } if min[0] <= x && x <= max[0] => {
-                let n = crate::setup::lattice_cells(max[1] - min[1], c.dp) as Real;
-                Some((min[1], min[1] + n * c.dp))
-            }
-            _ => None,
+    boxes_spanning(c, x)
+        .map(|(min, max)| {
+            let n = crate::setup::lattice_cells(max[1] - min[1], c.dp) as Real;
+            (min[1], min[1] + n * c.dp)
         })
         .reduce(|a, b| (a.0.min(b.0), a.1.max(b.1)))
 }
@@ -38,8 +33,13 @@ pub fn lattice_water_column(c: &Case, x: Real) -> Option<(Real, Real)> {
 /// The x (m) of the left end of the water lattice under `x` (m): the min x of the first fluid
 /// box that spans it (its particles sit at that x plus odd multiples of dp/2); None without one.
 pub fn lattice_origin_x(c: &Case, x: Real) -> Option<Real> {
-    c.geometry.fluid.iter().find_map(|f| match f {
-        FluidShape::Box { min, max, .. } if min[0] <= x && x <= max[0] => Some(min[0]),
+    boxes_spanning(c, x).next().map(|(min, _)| min[0])
+}
+
+/// The case's fluid boxes whose x range holds `x` (m), as (min, max) corners, in case order.
+fn boxes_spanning(c: &Case, x: Real) -> impl Iterator<Item = ([Real; 2], [Real; 2])> + '_ {
+    c.geometry.fluid.iter().filter_map(move |f| match f {
+        FluidShape::Box { min, max, .. } if min[0] <= x && x <= max[0] => Some((*min, *max)),
         _ => None,
     })
 }
