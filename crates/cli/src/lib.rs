@@ -5,6 +5,7 @@ pub mod bench;
 pub mod boom;
 pub mod case;
 pub mod checkpoint;
+pub mod compare;
 pub mod oil;
 pub mod output;
 pub mod plot;

@@ -101,6 +101,17 @@ enum Cmd {
         #[arg(long)]
         existing: bool,
     },
+    /// The same sweep at several resolutions side by side (sweep folders, each with its
+    /// results.csv): every run's retention length, heave and failure at each dp, and whether
+    /// the two finest agree (retention within one coarser dp; failure on the same wave).
+    Compare {
+        /// Sweep folders, two or more, in any order.
+        #[arg(required = true, num_args = 2..)]
+        sweeps: Vec<PathBuf>,
+        /// Also write the table to this Markdown file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Draw a run: PNG frames and an animated GIF (water, oil, boom, walls; the time on each).
     Render {
         /// Run folder.
@@ -377,6 +388,19 @@ fn real_main(cli: Cli) -> Result<()> {
             };
             let dir = boomsph::render::render(&run, &opts)?;
             println!("frames in {}", dir.display());
+        }
+        Cmd::Compare { sweeps, out } => {
+            let read: Vec<_> = sweeps
+                .iter()
+                .map(|d| boomsph::compare::read_sweep(d))
+                .collect::<Result<_>>()?;
+            let md = boomsph::compare::compare(&read)?;
+            print!("{md}");
+            if let Some(f) = out {
+                boomsph::output::write_atomic(&f, md.as_bytes())
+                    .with_context(|| format!("cannot write {}", f.display()))?;
+                println!("written to {}", f.display());
+            }
         }
         Cmd::Report { run } => {
             let runs = boomsph::report::runs_in_sweep(&run);

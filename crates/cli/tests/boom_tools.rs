@@ -237,6 +237,33 @@ fn sweep_runs_the_matrix_once_and_tabulates_it() {
     boomsph(&["sweep", "s.toml", "--out", "sw", "--existing"], &dir);
     let md = std::fs::read_to_string(dir.join("sw/table.md")).unwrap();
     assert!(md.contains("| heavy-oil | interrupted at 0.2 s |"), "{md}");
+    // `compare`: the same sweep as if at a coarser dp, side by side with verdicts.
+    let coarse = dir.join("sw-coarse");
+    std::fs::create_dir_all(&coarse).unwrap();
+    let csv = std::fs::read_to_string(dir.join("sw/results.csv")).unwrap();
+    std::fs::write(coarse.join("results.csv"), csv.replace(",0.05,", ",0.1,")).unwrap();
+    let cmp = boomsph(&["compare", "sw", "sw-coarse", "--out", "cmp.md"], &dir);
+    let c_line = cmp
+        .lines()
+        .find(|l| l.starts_with("| C-heavy-oil-0.30-calm |"))
+        .unwrap_or_else(|| panic!("{cmp}"));
+    assert!(
+        cmp.contains("| run | reference | dp = 0.1 m | dp = 0.05 m |")
+            && c_line.contains("converged (+0.000 m < dp = 0.1 m) | converged (both hold) |")
+            && cmp.contains("| A-heavy-oil-0.30-calm |")
+            && cmp.contains("- (a run did not finish)")
+            && std::fs::read_to_string(dir.join("cmp.md")).unwrap()
+                == cmp.split("written to").next().unwrap(),
+        "{cmp}"
+    );
+    // A folder that is not a sweep's, and a single folder, are refused.
+    let (code, bad) = common::boomsph_in(&["compare", "sw", "sw/figures"], &dir);
+    assert!(
+        code == 1 && bad.contains("sw/figures/results.csv") && bad.contains("--existing"),
+        "{bad}"
+    );
+    let (code, one) = common::boomsph_in(&["compare", "sw"], &dir);
+    assert!(code == 2, "{one}");
 }
 
 /// A boom run stopped and resumed writes the same oil.csv and slick.csv as one run straight

@@ -1,0 +1,418 @@
+//! `boomsph compare`: the same sweep at several resolutions side by side, and whether each
+//! run's retention length and failure are converged between the two finest.
+//!
+//! Reads each sweep folder's `results.csv` (by column name, so older folders read too) and,
+//! for the wave period, each run's `case.toml`. The judgement rules:
+//! - retention length: converged when the two finest resolutions' late means (the mean over
+//!   the last 10% of the run; the final value where a run has none) differ by less than the
+//!   coarser one's dp, the resolution of the lengths themselves (one particle spacing), the
+//!   margin `table.md` uses for the paper's claims;
+//! - failure: converged when both hold, or both fail within one wave period of each other (in
+//!   a wave train oil escapes at a crest, so the same failure at two resolutions falls on the
+//!   same wave); one failing and the other holding is not converged; in calm water, with no
+//!   period to judge by, the difference is given and not judged.
+
+use anyhow::{bail, Context, Result};
+use std::collections::BTreeMap;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+/// One run's row of a sweep's results.csv, the columns `compare` uses.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Row {
+    /// The run's label (`<boom>-<oil>-<speed>-<waves|calm>`), its folder's name.
+    pub run: String,
+    /// Particle spacing (m).
+    pub dp: f64,
+    /// `finished`, `interrupted`, `failed`, `not run`, ...
+    pub status: String,
+    /// Retention length at the end (m).
+    pub retention: Option<f64>,
+    /// Its mean over the last 10% of the run (m).
+    pub retention_late: Option<f64>,
+    /// Fraction of the oil's mass behind the boom at the end.
+    pub escaped: Option<f64>,
+    /// First output step over the failure threshold, and its time (s).
+    pub failure: Option<(u64, f64)>,
+    /// Mean heave after the tow ramp (m).
+    pub heave: Option<f64>,
+    /// The sweep's reference retention length (m) and failure step, where it has them.
+    pub reference_retention: Option<f64>,
+    /// The reference's failure step.
+    pub reference_failure: Option<u64>,
+}
+
+/// Splits one CSV line into fields (double quotes around a field, `""` inside one).
+fn fields(line: &str) -> Vec<String> {
+    let mut out = vec![String::new()];
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(ch) = chars.next() {
+        match (ch, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                chars.next();
+                out.last_mut().expect("a field").push('"');
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => out.push(String::new()),
+            _ => out.last_mut().expect("a field").push(ch),
+        }
+    }
+    out
+}
+
+/// Reads results.csv's text into rows; `label` names the file in errors.
+pub fn parse_results(text: &str, label: &str) -> Result<Vec<Row>> {
+    let mut lines = text.lines();
+    let header = fields(lines.next().unwrap_or(""));
+    let col = |name: &str| header.iter().position(|h| h == name);
+    let (Some(run), Some(dp)) = (col("run"), col("dp_m")) else {
+        bail!("{label}: not a sweep's results.csv (no `run` and `dp_m` columns)");
+    };
+    let mut rows = Vec::new();
+    for (k, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let f = fields(line);
+        let get = |c: Option<usize>| c.and_then(|i| f.get(i)).map(|s| s.trim());
+        let num = |name: &str| get(col(name)).and_then(|s| s.parse::<f64>().ok());
+        let dp_value = num("dp_m").with_context(|| {
+            format!(
+                "{label}, line {}: dp_m `{}` is not a number",
+                k + 2,
+                get(Some(dp)).unwrap_or("")
+            )
+        })?;
+        let step = get(col("failure_step")).and_then(|s| s.parse::<u64>().ok());
+        rows.push(Row {
+            run: get(Some(run)).unwrap_or("").to_string(),
+            dp: dp_value,
+            status: get(col("status")).unwrap_or("").to_string(),
+            retention: num("retention_length_m"),
+            retention_late: num("retention_length_late_mean_m"),
+            escaped: num("escaped_fraction"),
+            failure: step.map(|s| (s, num("failure_time_s").unwrap_or(f64::NAN))),
+            heave: num("heave_mean_m"),
+            reference_retention: num("reference_retention_length_m"),
+            reference_failure: get(col("reference_failure_step"))
+                .and_then(|s| s.parse::<u64>().ok()),
+        });
+    }
+    Ok(rows)
+}
+
+/// One sweep folder read for `compare`: its rows and each run's wave period (s), if any.
+#[derive(Clone, Debug)]
+pub struct SweepResults {
+    /// The folder.
+    pub dir: PathBuf,
+    /// Its runs.
+    pub rows: Vec<Row>,
+    /// The wave maker's period per run label, from the run's case.toml (None in calm water or
+    /// where the run's case cannot be read).
+    pub periods: BTreeMap<String, f64>,
+}
+
+/// Reads `dir/results.csv` and the runs' wave periods.
+pub fn read_sweep(dir: &Path) -> Result<SweepResults> {
+    let path = dir.join("results.csv");
+    let text = std::fs::read_to_string(&path).with_context(|| {
+        format!(
+            "cannot read {}: `compare` takes sweep folders, each with the results.csv that `boomsph sweep` writes (`boomsph sweep SWEEP --existing --out {}` writes it from the runs there)",
+            path.display(),
+            dir.display()
+        )
+    })?;
+    let rows = parse_results(&text, &path.display().to_string())?;
+    let mut periods = BTreeMap::new();
+    for r in &rows {
+        if let Ok(c) = crate::case::load_run_case(&dir.join(&r.run)) {
+            if let Some(t) = c.bodies.iter().find_map(|b| match b.x {
+                crate::case::DofSpec::Waves { period, .. } => Some(period),
+                _ => None,
+            }) {
+                periods.insert(r.run.clone(), t);
+            }
+        }
+    }
+    Ok(SweepResults {
+        dir: dir.to_path_buf(),
+        rows,
+        periods,
+    })
+}
+
+/// The retention verdict between a coarser run `a` and a finer `b`.
+fn retention_verdict(a: &Row, b: &Row) -> String {
+    let pick = |r: &Row| r.retention_late.or(r.retention);
+    match (pick(a), pick(b)) {
+        (Some(x), Some(y)) => {
+            let d = y - x;
+            let tol = a.dp.max(b.dp);
+            format!(
+                "{} ({d:+.3} m{} dp = {tol} m)",
+                if d.abs() < tol {
+                    "converged"
+                } else {
+                    "not converged"
+                },
+                if d.abs() < tol { " <" } else { " >=" }
+            )
+        }
+        _ => "-".into(),
+    }
+}
+
+/// The failure verdict between a coarser run `a` and a finer `b`, `period` the wave period (s).
+fn failure_verdict(a: &Row, b: &Row, period: Option<f64>) -> String {
+    match (a.failure, b.failure) {
+        (None, None) => "converged (both hold)".into(),
+        (Some((sa, _)), None) => {
+            format!("not converged (fails at step {sa} at dp = {} m only)", a.dp)
+        }
+        (None, Some((sb, _))) => {
+            format!("not converged (fails at step {sb} at dp = {} m only)", b.dp)
+        }
+        (Some((sa, ta)), Some((sb, tb))) => {
+            let d = tb - ta;
+            let steps = sb as i64 - sa as i64;
+            match period {
+                Some(t) if d.abs() <= t => {
+                    format!("converged ({steps:+} steps, {d:+.1} s, within one wave period {t} s)")
+                }
+                Some(t) => {
+                    format!("not converged ({steps:+} steps, {d:+.1} s > wave period {t} s)")
+                }
+                None => format!("{steps:+} steps, {d:+.1} s (calm water: not judged)"),
+            }
+        }
+    }
+}
+
+/// A run's cell: retention at the end / late mean (m), mean heave (mm), failure step (escaped
+/// at the end, %), or its status where it did not finish.
+fn cell(r: &Row) -> String {
+    if r.status != "finished" {
+        return if r.status.is_empty() {
+            "?".into()
+        } else {
+            r.status.clone()
+        };
+    }
+    let len = match (r.retention, r.retention_late) {
+        (Some(a), Some(b)) => format!("{a:.3} / {b:.3}"),
+        (Some(a), None) => format!("{a:.3}"),
+        _ => "-".into(),
+    };
+    let heave = r
+        .heave
+        .map_or(String::new(), |h| format!(", {:+.0} mm", 1000.0 * h));
+    let fail = match (r.failure, r.escaped) {
+        (Some((s, _)), Some(e)) => format!(", **{s}** ({:.0}%)", 100.0 * e),
+        (Some((s, _)), None) => format!(", **{s}**"),
+        (None, _) => ", -".into(),
+    };
+    format!("{len}{heave}{fail}")
+}
+
+/// The comparison table (Markdown) of sweeps at different resolutions: one row per run found
+/// in at least two of them, the resolutions from coarse to fine, and the verdicts between the
+/// two finest that hold the run.
+pub fn compare(sweeps: &[SweepResults]) -> Result<String> {
+    if sweeps.len() < 2 {
+        bail!("compare: give at least two sweep folders (the same sweep at different dp)");
+    }
+    // Resolutions, coarse to fine; a folder is one column.
+    let mut order: Vec<usize> = (0..sweeps.len()).collect();
+    let dp_of = |s: &SweepResults| s.rows.first().map_or(0.0, |r| r.dp);
+    order.sort_by(|&a, &b| dp_of(&sweeps[b]).total_cmp(&dp_of(&sweeps[a])));
+    let mut labels: Vec<String> = Vec::new();
+    for &k in &order {
+        for r in &sweeps[k].rows {
+            if !labels.contains(&r.run) {
+                labels.push(r.run.clone());
+            }
+        }
+    }
+    let find = |k: usize, label: &str| sweeps[k].rows.iter().find(|r| r.run == label);
+    let mut md = String::from("# Resolution comparison\n\n");
+    for &k in &order {
+        let _ = writeln!(
+            md,
+            "- dp = {} m: {} ({} runs)",
+            dp_of(&sweeps[k]),
+            sweeps[k].dir.display(),
+            sweeps[k].rows.len()
+        );
+    }
+    md.push_str(
+        "\nEach cell: retention length at the end / its mean over the last 10% of the run (m), the boom's mean heave after the tow ramp (mm), failure step in bold (escaped oil at the end), - where none. Verdicts between the two finest resolutions that hold the run: the retention length is converged when the late means differ by less than the coarser dp (one particle spacing); the failure when both hold or both fail within one wave period.\n\n",
+    );
+    let _ = write!(md, "| run | reference |");
+    for &k in &order {
+        let _ = write!(md, " dp = {} m |", dp_of(&sweeps[k]));
+    }
+    md.push_str(" retention length | failure |\n|");
+    for _ in 0..order.len() + 4 {
+        md.push_str(" --- |");
+    }
+    md.push('\n');
+    let (mut n, mut n_ret, mut n_fail) = (0, 0, 0);
+    for label in &labels {
+        let present: Vec<usize> = order
+            .iter()
+            .copied()
+            .filter(|&k| find(k, label).is_some())
+            .collect();
+        if present.len() < 2 {
+            continue;
+        }
+        let rows: Vec<&Row> = present.iter().filter_map(|&k| find(k, label)).collect();
+        let reference =
+            rows.iter()
+                .find_map(|r| match (r.reference_retention, r.reference_failure) {
+                    (Some(l), Some(s)) => Some(format!("{l:.3} m, step {s}")),
+                    (Some(l), None) => Some(format!("{l:.3} m")),
+                    (None, Some(s)) => Some(format!("step {s}")),
+                    (None, None) => None,
+                });
+        let _ = write!(md, "| {label} | {} |", reference.unwrap_or_default());
+        for &k in &order {
+            let _ = write!(md, " {} |", find(k, label).map_or(String::new(), cell));
+        }
+        let (ka, kb) = (present[present.len() - 2], present[present.len() - 1]);
+        let (a, b) = (rows[rows.len() - 2], rows[rows.len() - 1]);
+        let period = sweeps[kb]
+            .periods
+            .get(label)
+            .or_else(|| sweeps[ka].periods.get(label))
+            .copied();
+        let both = a.status == "finished" && b.status == "finished";
+        let (rv, fv) = if both {
+            (retention_verdict(a, b), failure_verdict(a, b, period))
+        } else {
+            ("- (a run did not finish)".into(), "-".into())
+        };
+        if both {
+            n += 1;
+            n_ret += usize::from(rv.starts_with("converged"));
+            n_fail += usize::from(fv.starts_with("converged"));
+        }
+        let _ = writeln!(md, " {rv} | {fv} |");
+    }
+    let _ = writeln!(
+        md,
+        "\nOf the {n} run{} finished at their two finest resolutions: retention length converged in {n_ret}, failure in {n_fail}.",
+        crate::output::plural(n as u64)
+    );
+    Ok(md)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEADER: &str = "run,boom,oil,speed_m_s,waves,dp_m,status,time_s,retention_length_m,retention_length_late_mean_m,escaped_fraction,failure_step,failure_time_s,failure_mode,reference_retention_length_m,retention_difference_rel,reference_failure_step,failure_step_difference,heave_mean_m";
+
+    fn sweep(dp: f64, rows: &[(&str, f64, f64, &str, &str)], period: f64) -> SweepResults {
+        let mut text = format!("{HEADER}\n");
+        for (run, end, late, step, time) in rows {
+            text.push_str(&format!(
+                "{run},A,heavy-oil,0.3,true,{dp},finished,30.000,{end},{late},0.01,{step},{time},\"over the float, at the front\",0.621,,122,,-0.0100\n"
+            ));
+        }
+        let rows = parse_results(&text, "test").unwrap();
+        SweepResults {
+            dir: PathBuf::from(format!("sweep-{dp}")),
+            periods: rows.iter().map(|r| (r.run.clone(), period)).collect(),
+            rows,
+        }
+    }
+
+    #[test]
+    fn quoted_fields_with_commas_stay_whole() {
+        assert_eq!(
+            fields(r#"a,"b, c",,"d ""e""""#),
+            ["a", "b, c", "", "d \"e\""]
+        );
+        let s = sweep(
+            0.06,
+            &[("A-heavy-oil-0.30-waves", 1.7, 1.6, "129", "12.9")],
+            2.0,
+        );
+        let r = &s.rows[0];
+        assert_eq!(r.failure, Some((129, 12.9)));
+        assert_eq!((r.retention_late, r.heave), (Some(1.6), Some(-0.01)));
+        assert_eq!(
+            (r.reference_retention, r.reference_failure),
+            (Some(0.621), Some(122))
+        );
+    }
+
+    /// Late means 0.03 m apart at dp 0.06 and 0.04 are within the coarser dp (converged); 0.07
+    /// apart are not; failures 1.5 s apart in 2 s waves are the same wave, 2.5 s apart are
+    /// not; one holding while the other fails is not converged.
+    #[test]
+    fn verdicts_follow_the_stated_rules() {
+        let coarse = sweep(
+            0.06,
+            &[
+                ("A", 1.70, 1.60, "", ""),
+                ("B", 1.70, 1.60, "129", "12.9"),
+                ("C", 1.70, 1.60, "129", "12.9"),
+                ("D", 1.70, 1.60, "", ""),
+            ],
+            2.0,
+        );
+        let fine = sweep(
+            0.04,
+            &[
+                ("A", 1.75, 1.63, "", ""),
+                ("B", 1.70, 1.67, "144", "14.4"),
+                ("C", 1.70, 1.60, "154", "15.4"),
+                ("D", 1.70, 1.60, "290", "29.0"),
+            ],
+            2.0,
+        );
+        let md = compare(&[fine, coarse]).unwrap();
+        let line = |run: &str| {
+            md.lines()
+                .find(|l| l.starts_with(&format!("| {run} |")))
+                .unwrap()
+                .to_string()
+        };
+        // Coarse column first, whichever order the folders came in.
+        assert!(
+            md.contains("| run | reference | dp = 0.06 m | dp = 0.04 m |"),
+            "{md}"
+        );
+        assert!(
+            line("A").contains("converged (+0.030 m < dp = 0.06 m) | converged (both hold)"),
+            "{md}"
+        );
+        assert!(
+            line("B").contains("not converged (+0.070 m >= dp = 0.06 m)"),
+            "{md}"
+        );
+        assert!(
+            line("B").contains("converged (+15 steps, +1.5 s, within one wave period 2 s)"),
+            "{md}"
+        );
+        assert!(
+            line("C").contains("not converged (+25 steps, +2.5 s > wave period 2 s)"),
+            "{md}"
+        );
+        assert!(
+            line("D").contains("not converged (fails at step 290 at dp = 0.04 m only)"),
+            "{md}"
+        );
+        assert!(
+            line("A").contains("| 0.621 m, step 122 | 1.700 / 1.600, -10 mm, - |"),
+            "{md}"
+        );
+        assert!(md.contains("Of the 4 runs finished at their two finest resolutions: retention length converged in 3, failure in 2."), "{md}");
+        assert!(compare(&[sweep(0.04, &[], 2.0)]).is_err());
+        assert!(parse_results("a,b\n1,2\n", "x.csv")
+            .unwrap_err()
+            .to_string()
+            .contains("x.csv"));
+    }
+}
