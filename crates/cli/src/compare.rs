@@ -22,6 +22,8 @@ use std::path::{Path, PathBuf};
 pub struct Row {
     /// The run's label (`<boom>-<oil>-<speed>-<waves|calm>`), its folder's name.
     pub run: String,
+    /// The boom (`boom.type` or the sweep's skirt name).
+    pub boom: String,
     /// Particle spacing (m).
     pub dp: f64,
     /// `finished`, `interrupted`, `failed`, `not run`, ...
@@ -84,6 +86,7 @@ pub fn parse_results(text: &str, label: &str) -> Result<Vec<Row>> {
         let step = get(col("failure_step")).and_then(|s| s.parse::<u64>().ok());
         rows.push(Row {
             run: get(Some(run)).unwrap_or("").to_string(),
+            boom: get(col("boom")).unwrap_or("").to_string(),
             dp: dp_value,
             status: get(col("status")).unwrap_or("").to_string(),
             retention: num("retention_length_m"),
@@ -306,6 +309,68 @@ pub fn compare(sweeps: &[SweepResults]) -> Result<String> {
     Ok(md)
 }
 
+/// Figures of the retention length against dp: one PNG per group of runs that differ only by
+/// boom (`<boom>-<rest>`: one per oil, speed and waves), `<stem>-<rest>.png` beside `stem`,
+/// a line per boom through its late means (the final lengths where there are none) at each
+/// dp of the folders, and the dp of each folder as markers. Returns the files written.
+pub fn figures(sweeps: &[SweepResults], stem: &Path) -> Result<Vec<PathBuf>> {
+    let mut groups: BTreeMap<String, BTreeMap<String, Vec<(f64, f64)>>> = BTreeMap::new();
+    for s in sweeps {
+        for r in s.rows.iter().filter(|r| r.status == "finished") {
+            let Some(len) = r.retention_late.or(r.retention) else {
+                continue;
+            };
+            // The label is `<boom>-<rest>`.
+            let boom = r.boom.as_str();
+            let rest = r
+                .run
+                .strip_prefix(boom)
+                .and_then(|x| x.strip_prefix('-'))
+                .filter(|x| !boom.is_empty() && !x.is_empty())
+                .unwrap_or("runs");
+            groups
+                .entry(rest.to_string())
+                .or_default()
+                .entry(boom.to_string())
+                .or_default()
+                .push((r.dp, len));
+        }
+    }
+    let base = stem.with_extension("");
+    let mut written = Vec::new();
+    for (rest, booms) in &groups {
+        let mut series = Vec::new();
+        for (k, (boom, pts)) in booms.iter().enumerate() {
+            let mut pts = pts.clone();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            series.push(crate::plot::Series {
+                label: format!("boom {boom}"),
+                points: pts.clone(),
+                line: true,
+                colour: k,
+            });
+            series.push(crate::plot::Series {
+                label: String::new(),
+                points: pts,
+                line: false,
+                colour: k,
+            });
+        }
+        let path = PathBuf::from(format!("{}-{rest}.png", base.display()));
+        crate::plot::line_plot(
+            &path,
+            &format!("Retention length against resolution, {rest}"),
+            "dp (m)",
+            "retention length, late mean (m)",
+            &series,
+            true,
+        )
+        .with_context(|| format!("cannot draw {}", path.display()))?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -410,6 +475,17 @@ mod tests {
         );
         assert!(md.contains("Of the 4 runs finished at their two finest resolutions: retention length converged in 3, failure in 2."), "{md}");
         assert!(compare(&[sweep(0.04, &[], 2.0)]).is_err());
+        // One figure per group of runs that differ only by boom.
+        let dir = std::env::temp_dir().join(format!("boomsph-compare-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let two = [
+            sweep(0.06, &[("A-heavy-oil-0.30-waves", 1.7, 1.6, "", "")], 2.0),
+            sweep(0.04, &[("A-heavy-oil-0.30-waves", 1.7, 1.65, "", "")], 2.0),
+        ];
+        let files = figures(&two, &dir.join("conv.png")).unwrap();
+        assert_eq!(files, [dir.join("conv-heavy-oil-0.30-waves.png")]);
+        assert!(files[0].exists());
+        let _ = std::fs::remove_dir_all(&dir);
         assert!(parse_results("a,b\n1,2\n", "x.csv")
             .unwrap_err()
             .to_string()

@@ -111,6 +111,10 @@ enum Cmd {
         /// Also write the table to this Markdown file.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Also draw the retention length against dp: one PNG per oil, speed and waves,
+        /// named FILE's stem plus the group (FILE = conv.png gives conv-light-oil-0.30-waves.png).
+        #[arg(long, value_name = "FILE")]
+        figure: Option<PathBuf>,
     },
     /// Draw a run: PNG frames and an animated GIF (water, oil, boom, walls; the time on each).
     Render {
@@ -389,7 +393,11 @@ fn real_main(cli: Cli) -> Result<()> {
             let dir = boomsph::render::render(&run, &opts)?;
             println!("frames in {}", dir.display());
         }
-        Cmd::Compare { sweeps, out } => {
+        Cmd::Compare {
+            sweeps,
+            out,
+            figure,
+        } => {
             let read: Vec<_> = sweeps
                 .iter()
                 .map(|d| boomsph::compare::read_sweep(d))
@@ -400,6 +408,11 @@ fn real_main(cli: Cli) -> Result<()> {
                 boomsph::output::write_atomic(&f, md.as_bytes())
                     .with_context(|| format!("cannot write {}", f.display()))?;
                 println!("written to {}", f.display());
+            }
+            if let Some(f) = figure {
+                for p in boomsph::compare::figures(&read, &f)? {
+                    println!("figure {}", p.display());
+                }
             }
         }
         Cmd::Report { run } => {

@@ -242,7 +242,19 @@ fn sweep_runs_the_matrix_once_and_tabulates_it() {
     std::fs::create_dir_all(&coarse).unwrap();
     let csv = std::fs::read_to_string(dir.join("sw/results.csv")).unwrap();
     std::fs::write(coarse.join("results.csv"), csv.replace(",0.05,", ",0.1,")).unwrap();
-    let cmp = boomsph(&["compare", "sw", "sw-coarse", "--out", "cmp.md"], &dir);
+    let cmp = boomsph(
+        &[
+            "compare",
+            "sw",
+            "sw-coarse",
+            "--out",
+            "cmp.md",
+            "--figure",
+            "conv.png",
+        ],
+        &dir,
+    );
+    assert!(dir.join("conv-heavy-oil-0.30-calm.png").exists(), "{cmp}");
     let c_line = cmp
         .lines()
         .find(|l| l.starts_with("| C-heavy-oil-0.30-calm |"))
