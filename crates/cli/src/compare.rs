@@ -147,6 +147,7 @@ pub fn read_sweep(dir: &Path) -> Result<SweepResults> {
 fn retention_verdict(a: &Row, b: &Row) -> String {
     let pick = |r: &Row| r.retention_late.or(r.retention);
     match (pick(a), pick(b)) {
+        (Some(x), Some(y)) if x == 0.0 && y == 0.0 => "converged (both 0: no oil held)".into(),
         (Some(x), Some(y)) => {
             let d = y - x;
             let tol = a.dp.max(b.dp);
@@ -424,6 +425,7 @@ mod tests {
                 ("B", 1.70, 1.60, "129", "12.9"),
                 ("C", 1.70, 1.60, "129", "12.9"),
                 ("D", 1.70, 1.60, "", ""),
+                ("E", 0.0, 0.0, "30", "3.0"),
             ],
             2.0,
         );
@@ -434,6 +436,7 @@ mod tests {
                 ("B", 1.70, 1.67, "144", "14.4"),
                 ("C", 1.70, 1.60, "154", "15.4"),
                 ("D", 1.70, 1.60, "290", "29.0"),
+                ("E", 0.0, 0.0, "31", "3.1"),
             ],
             2.0,
         );
@@ -470,10 +473,14 @@ mod tests {
             "{md}"
         );
         assert!(
+            line("E").contains("converged (both 0: no oil held) | converged (+1 steps"),
+            "{md}"
+        );
+        assert!(
             line("A").contains("| 0.621 m, step 122 | 1.700 / 1.600, -10 mm, - |"),
             "{md}"
         );
-        assert!(md.contains("Of the 4 runs finished at their two finest resolutions: retention length converged in 3, failure in 2."), "{md}");
+        assert!(md.contains("Of the 5 runs finished at their two finest resolutions: retention length converged in 4, failure in 3."), "{md}");
         assert!(compare(&[sweep(0.04, &[], 2.0)]).is_err());
         // One figure per group of runs that differ only by boom.
         let dir = std::env::temp_dir().join(format!("boomsph-compare-{}", std::process::id()));
