@@ -28,6 +28,8 @@ pub struct Row {
     pub dp: f64,
     /// `finished`, `interrupted`, `failed`, `not run`, ...
     pub status: String,
+    /// Physical time the run reached (s).
+    pub time: Option<f64>,
     /// Retention length at the end (m).
     pub retention: Option<f64>,
     /// Its mean over the last 10% of the run (m).
@@ -89,6 +91,7 @@ pub fn parse_results(text: &str, label: &str) -> Result<Vec<Row>> {
             boom: get(col("boom")).unwrap_or("").to_string(),
             dp: dp_value,
             status: get(col("status")).unwrap_or("").to_string(),
+            time: num("time_s"),
             retention: num("retention_length_m"),
             retention_late: num("retention_length_late_mean_m"),
             escaped: num("escaped_fraction"),
@@ -239,9 +242,20 @@ pub fn compare(sweeps: &[SweepResults]) -> Result<String> {
     let find = |k: usize, label: &str| sweeps[k].rows.iter().find(|r| r.run == label);
     let mut md = String::from("# Resolution comparison\n\n");
     for &k in &order {
+        let times: Vec<f64> = sweeps[k].rows.iter().filter_map(|r| r.time).collect();
+        let (t0, t1) = times
+            .iter()
+            .fold((f64::INFINITY, 0.0_f64), |(a, b), &t| (a.min(t), b.max(t)));
+        let span = if times.is_empty() {
+            String::new()
+        } else if t1 - t0 < 0.05 {
+            format!(", {t1:.1} s each")
+        } else {
+            format!(", {t0:.1} to {t1:.1} s")
+        };
         let _ = writeln!(
             md,
-            "- dp = {} m: {} ({} runs)",
+            "- dp = {} m: {} ({} runs{span})",
             dp_of(&sweeps[k]),
             sweeps[k].dir.display(),
             sweeps[k].rows.len()
@@ -481,6 +495,10 @@ mod tests {
             "{md}"
         );
         assert!(md.contains("Of the 5 runs finished at their two finest resolutions: retention length converged in 4, failure in 3."), "{md}");
+        assert!(
+            md.contains("- dp = 0.06 m: sweep-0.06 (5 runs, 30.0 s each)"),
+            "{md}"
+        );
         assert!(compare(&[sweep(0.04, &[], 2.0)]).is_err());
         // One figure per group of runs that differ only by boom.
         let dir = std::env::temp_dir().join(format!("boomsph-compare-{}", std::process::id()));
