@@ -10,7 +10,9 @@
 //! - failure: converged when both hold, or both fail within one wave period of each other (in
 //!   a wave train oil escapes at a crest, so the same failure at two resolutions falls on the
 //!   same wave); one failing and the other holding is not converged; in calm water, with no
-//!   period to judge by, the difference is given and not judged.
+//!   period to judge by, the difference is given and not judged; runs that reached different
+//!   times are judged only to the shorter one's end (both holding is then not counted as
+//!   converged, and a failure after that end is not judged).
 
 use anyhow::{bail, Context, Result};
 use std::collections::BTreeMap;
@@ -170,14 +172,30 @@ fn retention_verdict(a: &Row, b: &Row) -> String {
 
 /// The failure verdict between a coarser run `a` and a finer `b`, `period` the wave period (s).
 fn failure_verdict(a: &Row, b: &Row, period: Option<f64>) -> String {
+    // Runs that reached different times are compared up to the shorter one's end.
+    let end = |r: &Row| r.time.unwrap_or(f64::INFINITY);
+    let shorter = end(a).min(end(b));
+    let same_length = (end(a) - end(b)).abs() < 0.05 || !shorter.is_finite();
+    let one_fails = |s: u64, t: f64, r: &Row, other: &Row| {
+        if t > end(other) + 1e-9 {
+            format!(
+                "not judged (fails at step {s} at dp = {} m, after the other run's end at {:.1} s)",
+                r.dp,
+                end(other)
+            )
+        } else {
+            format!("not converged (fails at step {s} at dp = {} m only)", r.dp)
+        }
+    };
     match (a.failure, b.failure) {
-        (None, None) => "converged (both hold)".into(),
-        (Some((sa, _)), None) => {
-            format!("not converged (fails at step {sa} at dp = {} m only)", a.dp)
-        }
-        (None, Some((sb, _))) => {
-            format!("not converged (fails at step {sb} at dp = {} m only)", b.dp)
-        }
+        (None, None) if same_length => "converged (both hold)".into(),
+        (None, None) => format!(
+            "both hold to {shorter:.1} s, the shorter run's end (not judged beyond it: the runs reached {:.1} and {:.1} s)",
+            end(a),
+            end(b)
+        ),
+        (Some((sa, ta)), None) => one_fails(sa, ta, a, b),
+        (None, Some((sb, tb))) => one_fails(sb, tb, b, a),
         (Some((sa, ta)), Some((sb, tb))) => {
             let d = tb - ta;
             let steps = sb as i64 - sa as i64;
@@ -405,6 +423,37 @@ mod tests {
             periods: rows.iter().map(|r| (r.run.clone(), period)).collect(),
             rows,
         }
+    }
+
+    /// A run stopped at 10 s beside one of 30 s: both holding is judged only to 10 s, and a
+    /// failure after the shorter run's end is not judged.
+    #[test]
+    fn runs_of_different_lengths_are_judged_to_the_shorter() {
+        let row = |dp: f64, time: f64, failure: Option<(u64, f64)>| Row {
+            run: "A".into(),
+            dp,
+            status: "finished".into(),
+            time: Some(time),
+            failure,
+            ..Default::default()
+        };
+        let v = failure_verdict(&row(0.06, 30.0, None), &row(0.04, 10.0, None), Some(2.0));
+        assert!(v.starts_with("both hold to 10.0 s"), "{v}");
+        let v = failure_verdict(
+            &row(0.06, 30.0, Some((295, 29.5))),
+            &row(0.04, 10.0, None),
+            Some(2.0),
+        );
+        assert!(v.starts_with("not judged (fails at step 295 at dp = 0.06 m, after the other run's end at 10.0 s)"), "{v}");
+        let v = failure_verdict(
+            &row(0.06, 30.0, Some((37, 3.7))),
+            &row(0.04, 10.0, None),
+            Some(2.0),
+        );
+        assert!(
+            v.starts_with("not converged (fails at step 37 at dp = 0.06 m only)"),
+            "{v}"
+        );
     }
 
     #[test]
