@@ -12,7 +12,7 @@
 //!   same wave); one failing and the other holding is not converged; in calm water, with no
 //!   period to judge by, the difference is given and not judged; runs that reached different
 //!   times are judged only to the shorter one's end (both holding is then not counted as
-//!   converged, and a failure after that end is not judged).
+//!   converged, and a failure after that end is not judged), and their lengths not at all.
 
 use anyhow::{bail, Context, Result};
 use std::collections::BTreeMap;
@@ -151,6 +151,11 @@ pub fn read_sweep(dir: &Path) -> Result<SweepResults> {
 /// The retention verdict between a coarser run `a` and a finer `b`.
 fn retention_verdict(a: &Row, b: &Row) -> String {
     let pick = |r: &Row| r.retention_late.or(r.retention);
+    if let (Some(ta), Some(tb)) = (a.time, b.time) {
+        if (ta - tb).abs() >= 0.05 {
+            return format!("not judged (lengths at {ta:.1} and {tb:.1} s)");
+        }
+    }
     match (pick(a), pick(b)) {
         (Some(x), Some(y)) if x == 0.0 && y == 0.0 => "converged (both 0: no oil held)".into(),
         (Some(x), Some(y)) => {
@@ -437,6 +442,8 @@ mod tests {
             failure,
             ..Default::default()
         };
+        let v = retention_verdict(&row(0.06, 30.0, None), &row(0.04, 10.0, None));
+        assert_eq!(v, "not judged (lengths at 30.0 and 10.0 s)");
         let v = failure_verdict(&row(0.06, 30.0, None), &row(0.04, 10.0, None), Some(2.0));
         assert!(v.starts_with("both hold to 10.0 s"), "{v}");
         let v = failure_verdict(
