@@ -264,14 +264,17 @@ pub fn cell_case(s: &Sweep, cell: &Cell, user_sets: &[String]) -> Result<Case> {
     Ok(c)
 }
 
-/// Whether the run folder holds a finished run of exactly this case.
-fn finished(dir: &Path, c: &Case) -> bool {
-    let same = case::load_run_case(dir).is_ok_and(|old| case::same_run(&old, c, false));
-    let done = std::fs::read_to_string(dir.join("summary.json"))
+/// The builds that made the run in the folder (`run_builds`) if it holds a finished run of
+/// exactly this case; None otherwise.
+fn finished(dir: &Path, c: &Case) -> Option<Vec<String>> {
+    if !case::load_run_case(dir).is_ok_and(|old| case::same_run(&old, c, false)) {
+        return None;
+    }
+    std::fs::read_to_string(dir.join("summary.json"))
         .ok()
         .and_then(|t| serde_json::from_str::<Value>(&t).ok())
-        .is_some_and(|v| v["status"] == "finished");
-    same && done
+        .filter(|v| v["status"] == "finished")
+        .map(|v| run_builds(&v))
 }
 
 /// Whether the folder holds a checkpoint of this case to resume from.
@@ -342,11 +345,7 @@ pub fn sweep(s: &Sweep, opts: &SweepOptions) -> Result<String> {
                     }
                     let (cell, c) = (&all[k], &cases[k]);
                     let dir = opts.out.join(cell.label());
-                    if finished(&dir, c) {
-                        let builds = std::fs::read_to_string(dir.join("summary.json"))
-                            .ok()
-                            .and_then(|t| serde_json::from_str::<Value>(&t).ok())
-                            .map_or_else(Vec::new, |v| run_builds(&v));
+                    if let Some(builds) = finished(&dir, c) {
                         if builds == [crate::BUILD] {
                             eprintln!("{}: finished before, kept", cell.label());
                         } else {
