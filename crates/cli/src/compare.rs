@@ -148,56 +148,81 @@ pub fn read_sweep(dir: &Path) -> Result<SweepResults> {
     })
 }
 
+/// A verdict between two resolutions: whether it counts as converged, and what the table says.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    /// Counted as converged in the last line's tally.
+    pub converged: bool,
+    /// The table's text.
+    pub text: String,
+}
+
+fn verdict(converged: bool, text: impl Into<String>) -> Verdict {
+    Verdict {
+        converged,
+        text: text.into(),
+    }
+}
+
 /// The retention verdict between a coarser run `a` and a finer `b`.
-fn retention_verdict(a: &Row, b: &Row) -> String {
+fn retention_verdict(a: &Row, b: &Row) -> Verdict {
     let pick = |r: &Row| r.retention_late.or(r.retention);
     if let (Some(ta), Some(tb)) = (a.time, b.time) {
         if (ta - tb).abs() >= 0.05 {
-            return format!("not judged (lengths at {ta:.1} and {tb:.1} s)");
+            return verdict(
+                false,
+                format!("not judged (lengths at {ta:.1} and {tb:.1} s)"),
+            );
         }
     }
     match (pick(a), pick(b)) {
-        (Some(x), Some(y)) if x == 0.0 && y == 0.0 => "converged (both 0: no oil held)".into(),
-        (Some(x), Some(y)) => {
-            let d = y - x;
-            let tol = a.dp.max(b.dp);
-            format!(
-                "{} ({d:+.3} m{} dp = {tol} m)",
-                if d.abs() < tol {
-                    "converged"
-                } else {
-                    "not converged"
-                },
-                if d.abs() < tol { " <" } else { " >=" }
-            )
+        (Some(x), Some(y)) if x == 0.0 && y == 0.0 => {
+            verdict(true, "converged (both 0: no oil held)")
         }
-        _ => "-".into(),
+        (Some(x), Some(y)) => {
+            let (d, tol) = (y - x, a.dp.max(b.dp));
+            if d.abs() < tol {
+                verdict(true, format!("converged ({d:+.3} m < dp = {tol} m)"))
+            } else {
+                verdict(false, format!("not converged ({d:+.3} m >= dp = {tol} m)"))
+            }
+        }
+        _ => verdict(false, "-"),
     }
 }
 
 /// The failure verdict between a coarser run `a` and a finer `b`, `period` the wave period (s).
-fn failure_verdict(a: &Row, b: &Row, period: Option<f64>) -> String {
+fn failure_verdict(a: &Row, b: &Row, period: Option<f64>) -> Verdict {
     // Runs that reached different times are compared up to the shorter one's end.
     let end = |r: &Row| r.time.unwrap_or(f64::INFINITY);
     let shorter = end(a).min(end(b));
     let same_length = (end(a) - end(b)).abs() < 0.05 || !shorter.is_finite();
     let one_fails = |s: u64, t: f64, r: &Row, other: &Row| {
         if t > end(other) + 1e-9 {
-            format!(
-                "not judged (fails at step {s} at dp = {} m, after the other run's end at {:.1} s)",
-                r.dp,
-                end(other)
+            verdict(
+                false,
+                format!(
+                    "not judged (fails at step {s} at dp = {} m, after the other run's end at {:.1} s)",
+                    r.dp,
+                    end(other)
+                ),
             )
         } else {
-            format!("not converged (fails at step {s} at dp = {} m only)", r.dp)
+            verdict(
+                false,
+                format!("not converged (fails at step {s} at dp = {} m only)", r.dp),
+            )
         }
     };
     match (a.failure, b.failure) {
-        (None, None) if same_length => "converged (both hold)".into(),
-        (None, None) => format!(
-            "both hold to {shorter:.1} s, the shorter run's end (not judged beyond it: the runs reached {:.1} and {:.1} s)",
-            end(a),
-            end(b)
+        (None, None) if same_length => verdict(true, "converged (both hold)"),
+        (None, None) => verdict(
+            false,
+            format!(
+                "both hold to {shorter:.1} s, the shorter run's end (not judged beyond it: the runs reached {:.1} and {:.1} s)",
+                end(a),
+                end(b)
+            ),
         ),
         (Some((sa, ta)), None) => one_fails(sa, ta, a, b),
         (None, Some((sb, tb))) => one_fails(sb, tb, b, a),
@@ -205,13 +230,18 @@ fn failure_verdict(a: &Row, b: &Row, period: Option<f64>) -> String {
             let d = tb - ta;
             let steps = sb as i64 - sa as i64;
             match period {
-                Some(t) if d.abs() <= t => {
-                    format!("converged ({steps:+} steps, {d:+.1} s, within one wave period {t} s)")
-                }
-                Some(t) => {
-                    format!("not converged ({steps:+} steps, {d:+.1} s > wave period {t} s)")
-                }
-                None => format!("{steps:+} steps, {d:+.1} s (calm water: not judged)"),
+                Some(t) if d.abs() <= t => verdict(
+                    true,
+                    format!("converged ({steps:+} steps, {d:+.1} s, within one wave period {t} s)"),
+                ),
+                Some(t) => verdict(
+                    false,
+                    format!("not converged ({steps:+} steps, {d:+.1} s > wave period {t} s)"),
+                ),
+                None => verdict(
+                    false,
+                    format!("{steps:+} steps, {d:+.1} s (calm water: not judged)"),
+                ),
             }
         }
     }
@@ -330,14 +360,17 @@ pub fn compare(sweeps: &[SweepResults]) -> Result<String> {
         let (rv, fv) = if both {
             (retention_verdict(a, b), failure_verdict(a, b, period))
         } else {
-            ("- (a run did not finish)".into(), "-".into())
+            (
+                verdict(false, "- (a run did not finish)"),
+                verdict(false, "-"),
+            )
         };
         if both {
             n += 1;
-            n_ret += usize::from(rv.starts_with("converged"));
-            n_fail += usize::from(fv.starts_with("converged"));
+            n_ret += usize::from(rv.converged);
+            n_fail += usize::from(fv.converged);
         }
-        let _ = writeln!(md, " {rv} | {fv} |");
+        let _ = writeln!(md, " {} | {} |", rv.text, fv.text);
     }
     let _ = writeln!(
         md,
@@ -443,23 +476,28 @@ mod tests {
             ..Default::default()
         };
         let v = retention_verdict(&row(0.06, 30.0, None), &row(0.04, 10.0, None));
-        assert_eq!(v, "not judged (lengths at 30.0 and 10.0 s)");
+        assert_eq!(v, verdict(false, "not judged (lengths at 30.0 and 10.0 s)"));
         let v = failure_verdict(&row(0.06, 30.0, None), &row(0.04, 10.0, None), Some(2.0));
-        assert!(v.starts_with("both hold to 10.0 s"), "{v}");
+        assert!(
+            !v.converged && v.text.starts_with("both hold to 10.0 s"),
+            "{v:?}"
+        );
         let v = failure_verdict(
             &row(0.06, 30.0, Some((295, 29.5))),
             &row(0.04, 10.0, None),
             Some(2.0),
         );
-        assert!(v.starts_with("not judged (fails at step 295 at dp = 0.06 m, after the other run's end at 10.0 s)"), "{v}");
+        assert!(!v.converged && v.text.starts_with("not judged (fails at step 295 at dp = 0.06 m, after the other run's end at 10.0 s)"), "{v:?}");
         let v = failure_verdict(
             &row(0.06, 30.0, Some((37, 3.7))),
             &row(0.04, 10.0, None),
             Some(2.0),
         );
         assert!(
-            v.starts_with("not converged (fails at step 37 at dp = 0.06 m only)"),
-            "{v}"
+            !v.converged
+                && v.text
+                    .starts_with("not converged (fails at step 37 at dp = 0.06 m only)"),
+            "{v:?}"
         );
     }
 
