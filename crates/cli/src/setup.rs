@@ -4,7 +4,7 @@ use crate::boom::offset_line;
 use crate::case::{Body, Case, DofSpec, FluidShape, WallShape};
 use anyhow::{bail, Result};
 use sph::bodies::{polygon_properties, BodyDef, DampingZone, Dof, Motion};
-use sph::boundary::normals::{ghost_offsets, PointHash, Primitive, Surface};
+use sph::boundary::normals::{ghost_offsets, FluidStart, PointHash, Primitive, Surface};
 use sph::boundary::Slip;
 use sph::boundary::WallModel;
 use sph::eos::{Phase, Tait};
@@ -1293,8 +1293,15 @@ pub fn build(c: &Case) -> Result<Setup> {
     // corner particle's does). A wall particle inside a body (the floor under a paddle that
     // reaches through it) keeps its own mirror: the body uncovers it when it moves away, and
     // while covered its ghost lies in the body and sees little fluid.
+    // Where the fluid starts: a thin wall or body wet on one side mirrors into that side.
+    let mut fluid_hash = PointHash::new(dp);
+    fluid.iter().for_each(|f| fluid_hash.insert(f.pos));
+    let start = FluidStart {
+        fluid: &fluid_hash,
+        reach: 2.0 * h,
+    };
     let ghosts = {
-        let own = ghost_offsets(&wall_pos, &surfaces, dp, region);
+        let own = ghost_offsets(&wall_pos, &surfaces, dp, region, Some(&start));
         // Inside a body's outline, not on it: a floor particle a fraction of dp in front of a
         // paddle (the tank's lattice need not line up with the paddle's face) mirrors up into
         // the fluid beside the paddle and keeps that mirror; taking the paddle's face instead
@@ -1305,7 +1312,7 @@ pub fn build(c: &Case) -> Result<Setup> {
         body_pts.iter().for_each(|b| all.extend_from_slice(b));
         let mut faces = surfaces.clone();
         faces.extend(regions.iter().map(|r| r.face.clone()));
-        let seen = ghost_offsets(&all, &faces, dp, region);
+        let seen = ghost_offsets(&all, &faces, dp, region, Some(&start));
         wall_pos
             .iter()
             .enumerate()
@@ -1334,8 +1341,13 @@ pub fn build(c: &Case) -> Result<Setup> {
         let pts = &body_pts[bi];
         let mut all = wall_pos.clone();
         all.extend_from_slice(pts);
-        let ghosts = ghost_offsets(&all, std::slice::from_ref(&regions[bi].face), dp, region)
-            [wall_pos.len()..]
+        let ghosts = ghost_offsets(
+            &all,
+            std::slice::from_ref(&regions[bi].face),
+            dp,
+            region,
+            Some(&start),
+        )[wall_pos.len()..]
             .to_vec();
         let (area, centroid, j) = polygon_properties(&outlines[bi]);
         let mass = if b.mass > 0.0 {

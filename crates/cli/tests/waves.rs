@@ -105,3 +105,42 @@ fn piston_wave_height_full_resolution() {
         100.0 * h_err
     );
 }
+
+/// The case's own 0.1 m paddle at dp = 0.025 m is four particles thick, under twice the reach of
+/// the case's kernel (2h = 4.95 dp at coefh 1.75). Its two back columns used to mirror into the
+/// dry space behind it, hold rho0 and leave the water in front pushed back by half the paddle it
+/// needs: water went through the paddle from 0.15 s and the run stopped at 1.37 s with a
+/// particle in the tank's back wall (docs/validation.md, section 15). With the ghost nodes of a
+/// thin wall wet on one side put into the wet side (sph::boundary::normals) no fluid particle
+/// gets behind the paddle's front face by more than its stroke (a few mm in the ramp's first
+/// 1.6 s) and the run goes on.
+#[test]
+fn a_four_particle_paddle_keeps_the_water_in_front() {
+    let c = flume(
+        1.0,
+        1.0,
+        5.0 / 3.0,
+        &["dp=0.025", "time.end=1.6", "time.output=0.1"],
+    );
+    let dir = common::run_dir("waves_thin_paddle");
+    let s = common::run_case(&c, &dir, 2, false);
+    assert_eq!(s["status"], "finished", "{s}");
+    let mut frames = 0;
+    for e in std::fs::read_dir(dir.join("parts")).unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().is_some_and(|x| x == "vtp") {
+            let f = boomsph::output::read_vtp(&path).unwrap();
+            let behind = (0..f.pos.len())
+                .filter(|&i| f.kind[i] == 0 && f.pos[i][0] < -0.01)
+                .count();
+            assert_eq!(
+                behind,
+                0,
+                "{}: {behind} fluid particles behind the paddle's face",
+                path.display()
+            );
+            frames += 1;
+        }
+    }
+    assert_eq!(frames, 17);
+}

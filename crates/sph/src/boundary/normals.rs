@@ -14,6 +14,15 @@
 //! nearest. A particle with no such face
 //! keeps the nearest one; mDBC gives it rho0 if its ghost sees no fluid.
 //!
+//! A wall or body thinner than twice the kernel's reach and wet on one side only (a piston
+//! paddle with dry space behind it) would split: the particles nearer its dry face mirror into
+//! the dry side, see no fluid and hold rho0, and the fluid on the wet side, whose kernel reaches
+//! them, is pushed from the wall by only part of the thickness it needs (the `waves` case at
+//! dp = 0.025 m, a 4-particle paddle at a reach of 4.95 dp, leaked water through the paddle from
+//! 0.4 s). So a particle whose ghost lands where no fluid starts mirrors instead across a face
+//! on its other side (facing the other way) whose ghost does land in fluid, if the first fluid
+//! row beyond that face, half a spacing out, lies within the kernel's reach of it.
+//!
 //! For moving walls and bodies the offsets are computed once, in the initial position, and turn
 //! with the body.
 
@@ -158,15 +167,26 @@ impl PointHash {
     }
 }
 
+/// Where the fluid starts, for choosing between the two faces of a thin wall (module
+/// documentation): the initial fluid particles and the kernel's reach 2h (m).
+pub struct FluidStart<'a> {
+    /// The initial fluid particles, hashed by position.
+    pub fluid: &'a PointHash,
+    /// The kernel's support radius 2h (m).
+    pub reach: Real,
+}
+
 /// Offsets from every boundary particle at `pos` to its ghost node (m), for walls with faces
 /// `surfaces` and particle spacing `dp` (m); `region` (lower-left and upper-right corners, m) is
-/// the box that holds all the case's particles, outside which a mirror does not count as clear.
+/// the box that holds all the case's particles, outside which a mirror does not count as clear;
+/// `start`, where given, lets a particle of a thin wall wet on one side mirror into the wet side.
 /// See the module documentation for the rules.
 pub fn ghost_offsets(
     pos: &[Vector],
     surfaces: &[Surface],
     dp: Real,
     region: (Vector, Vector),
+    start: Option<&FluidStart>,
 ) -> Vec<Vector> {
     let mut grid = PointHash::new(dp);
     for p in pos {
@@ -197,6 +217,19 @@ pub fn ghost_offsets(
                 .find(|c| clear(c.0 * 2.0 - p))
                 .map(|c| c.0)
                 .unwrap_or(q0);
+            // A thin wall wet on its other side: mirror into the fluid across that face.
+            let wet = |g: Vector, s: &FluidStart| s.fluid.near(g, dp).is_some();
+            let chosen = match start {
+                Some(s) if !wet(chosen * 2.0 - p, s) => cands
+                    .iter()
+                    .take_while(|c| c.1 + 0.5 * dp < s.reach)
+                    .find(|c| {
+                        let g = c.0 * 2.0 - p;
+                        (c.0 - p).dot(chosen - p) < 0.0 && clear(g) && wet(g, s)
+                    })
+                    .map_or(chosen, |c| c.0),
+                _ => chosen,
+            };
             (chosen - p) * 2.0
         })
         .collect()
@@ -263,7 +296,7 @@ mod tests {
             true,
         );
         let region = (Vector::new(-0.95, -0.35), Vector::new(0.95, 1.0));
-        let g = ghost_offsets(&pos, &[floor, paddle.clone()], dp, region);
+        let g = ghost_offsets(&pos, &[floor, paddle.clone()], dp, region, None);
         // The floor's bottom-row particle beside the paddle's bottom corner: its mirror through
         // the corner, (-0.05, -0.45), lies below the particles' box.
         let i = pos[..n_floor]
@@ -272,7 +305,7 @@ mod tests {
             .unwrap();
         let gh = pos[i] + g[i];
         assert!(gh.y > -0.4 + 1e-9, "ghost {gh} below the floor");
-        let gp = ghost_offsets(&pos, &[paddle], dp, region);
+        let gp = ghost_offsets(&pos, &[paddle], dp, region, None);
         for (p, o) in pos.iter().zip(&gp).skip(n_floor) {
             if (p.x + 0.05).abs() < 1e-9 && p.y > 0.0 && p.y < 0.9 {
                 let gh = *p + *o;
@@ -280,6 +313,75 @@ mod tests {
                     (gh.x - 0.05).abs() < 1e-12 && (gh.y - p.y).abs() < 1e-12,
                     "{p} -> {gh}"
                 );
+            }
+        }
+    }
+
+    /// A paddle four particles thick with water in front and dry space behind: with the fluid's
+    /// start given, the columns nearer its back face mirror across the front face into the water
+    /// as far as the kernel reaches them (2h = 3.2 dp here: the first three columns), the fourth
+    /// keeps its back-face mirror; with water on both sides every column mirrors to its own side.
+    /// (The top and bottom rows mirror across the top and bottom faces, as any corner does.)
+    #[test]
+    fn a_thin_paddle_wet_on_one_side_mirrors_into_the_water() {
+        let dp = 0.1;
+        let paddle = Surface::polyline(
+            &[
+                Vector::new(-0.4, 0.0),
+                Vector::new(0.0, 0.0),
+                Vector::new(0.0, 1.0),
+                Vector::new(-0.4, 1.0),
+            ],
+            true,
+        );
+        let pos: Vec<Vector> = (0..4)
+            .flat_map(|i| {
+                (1..9).map(move |j| Vector::new(-(i as Real + 0.5) * dp, (j as Real + 0.5) * dp))
+            })
+            .collect();
+        let water = |xs: std::ops::Range<i32>| {
+            let mut hash = PointHash::new(dp);
+            for i in xs {
+                for j in 0..10 {
+                    hash.insert(Vector::new((i as Real + 0.5) * dp, (j as Real + 0.5) * dp));
+                }
+            }
+            hash
+        };
+        let region = (Vector::new(-1.0, 0.0), Vector::new(1.0, 1.0));
+        let front = water(0..10);
+        let start = FluidStart {
+            fluid: &front,
+            reach: 3.2 * dp,
+        };
+        let g = ghost_offsets(
+            &pos,
+            std::slice::from_ref(&paddle),
+            dp,
+            region,
+            Some(&start),
+        );
+        for (p, o) in pos.iter().zip(&g) {
+            let gh = *p + *o;
+            let column = (-p.x / dp).floor() as i32;
+            let expect = if column < 3 { -p.x } else { -0.8 - p.x };
+            assert!(
+                (gh.x - expect).abs() < 1e-12 && (gh.y - p.y).abs() < 1e-12,
+                "{p} -> {gh}"
+            );
+        }
+        // Without the start, or with water behind too, the back two columns mirror backward.
+        let both = water(-10..10);
+        let wet_both = FluidStart {
+            fluid: &both,
+            reach: 3.2 * dp,
+        };
+        for s in [None, Some(&wet_both)] {
+            let g = ghost_offsets(&pos, std::slice::from_ref(&paddle), dp, region, s);
+            for (p, o) in pos.iter().zip(&g) {
+                let gh = *p + *o;
+                let expect = if p.x > -0.2 { -p.x } else { -0.8 - p.x };
+                assert!((gh.x - expect).abs() < 1e-12, "{p} -> {gh}");
             }
         }
     }
@@ -301,7 +403,13 @@ mod tests {
                 }
             }
         }
-        let g = ghost_offsets(&pos, &[surf], dp, (Vector::splat(-0.3), Vector::splat(1.0)));
+        let g = ghost_offsets(
+            &pos,
+            &[surf],
+            dp,
+            (Vector::splat(-0.3), Vector::splat(1.0)),
+            None,
+        );
         for (p, o) in pos.iter().zip(&g) {
             let gh = *p + *o;
             assert!(gh.x > 0.0 && gh.y > 0.0, "{p} -> {gh}");
