@@ -115,6 +115,19 @@ pub struct OilMetrics {
     pub gap: Option<Real>,
 }
 
+/// The freeboard at the float's front face (m): the float's top `top_z` less the top of the
+/// highest fluid particle (water or oil, its centre plus dp/2) within 2 dp ahead of the face
+/// at `front_x` (the boom is towed toward -x, so ahead is x < front_x); negative when the
+/// surface there stands above the float (overtopping); None with no fluid there.
+pub fn freeboard(fluid: &[Vector], front_x: Real, top_z: Real, dp: Real) -> Option<Real> {
+    fluid
+        .iter()
+        .filter(|p| p.x < front_x && p.x >= front_x - 2.0 * dp)
+        .map(|p| p.y)
+        .reduce(Real::max)
+        .map(|z| top_z - (z + 0.5 * dp))
+}
+
 /// Thickness profile: volume per unit length of `oil` in bins of width `bin` (m), as (bin
 /// centre x, thickness) for every bin that holds oil, in increasing x.
 pub fn thickness_profile(oil: &[OilParticle], bin: Real) -> Vec<(Real, Real)> {
@@ -266,6 +279,32 @@ mod tests {
             }
         }
         v
+    }
+
+    /// Water up to z = 2.0 (top row's centre 2.0 - dp/2) in front of a float face at x = 5 whose
+    /// top is at 2.15: 0.15 m of freeboard; a particle climbing the face to 2.16 (its top 2.17)
+    /// takes it to -0.02; one 3 dp ahead of the face, or behind it, does not count; no water
+    /// ahead, no freeboard.
+    #[test]
+    fn freeboard_of_the_water_against_the_face() {
+        let mut w: Vec<Vector> = (0..100)
+            .flat_map(|i| {
+                (0..20).map(move |j| {
+                    Vector::new(3.0 + (i as Real + 0.5) * DP, 2.0 - (j as Real + 0.5) * DP)
+                })
+            })
+            .filter(|p| p.x < 5.0)
+            .collect();
+        let f = freeboard(&w, 5.0, 2.15, DP).unwrap();
+        assert!((f - 0.15).abs() < 1e-12, "{f}");
+        w.push(Vector::new(5.0 - 3.0 * DP, 2.5));
+        w.push(Vector::new(5.0 + 0.5 * DP, 2.5));
+        let f = freeboard(&w, 5.0, 2.15, DP).unwrap();
+        assert!((f - 0.15).abs() < 1e-12, "{f}");
+        w.push(Vector::new(5.0 - 0.4 * DP, 2.16));
+        let f = freeboard(&w, 5.0, 2.15, DP).unwrap();
+        assert!((f + 0.02).abs() < 1e-12, "{f}");
+        assert_eq!(freeboard(&w, 2.0, 2.15, DP), None);
     }
 
     /// A slick of 40 particles against the boom is 40 dp = 0.8 m long, two rows thick.

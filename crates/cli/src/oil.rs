@@ -15,7 +15,7 @@ use std::fmt::Write;
 pub const OIL_HEADER: &str =
     "time_s,step,boom_x_m,boom_z_m,front_x_m,far_edge_x_m,retention_length_m,\
 retained_mass_kg_per_m,oil_mass_kg_per_m,max_thickness_m,max_thickness_x_m,escaped_fraction,\
-escaped_mass_kg_per_m,on_skirt_fraction,shed_fraction,oil_bodies,gap_m";
+escaped_mass_kg_per_m,on_skirt_fraction,shed_fraction,oil_bodies,gap_m,freeboard_m";
 
 /// Column names of slick.csv.
 pub const SLICK_HEADER: &str = "time_s,x_m,thickness_m";
@@ -96,6 +96,13 @@ impl OilProbe {
             float_bottom: bottom.y,
         };
         let m = measure(&oil, &frame, self.dp, self.radius, self.contact, self.bin);
+        // The float's top at its front face, and the fluid standing against that face.
+        let top = moved(Vector::new(
+            self.geom.front_x,
+            self.geom.float_bottom + self.geom.float_height,
+        ));
+        let fluid: Vec<Vector> = p.fluid_range().map(|i| p.pos[i]).collect();
+        let freeboard = crate::boom::metrics::freeboard(&fluid, front.x, top.y, self.dp);
         let t = s.time();
         let frac = |x: Real| {
             if m.total_mass > 0.0 {
@@ -106,7 +113,7 @@ impl OilProbe {
         };
         let opt = |x: Option<Real>| x.map_or(String::new(), |v| format!("{v:.6e}"));
         let row = format!(
-            "{t:.9e},{step},{:.6e},{:.6e},{:.6e},{},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.6e},{:.6e},{:.6e},{:.6e},{},{}",
+            "{t:.9e},{step},{:.6e},{:.6e},{:.6e},{},{:.6e},{:.6e},{:.6e},{:.6e},{},{:.6e},{:.6e},{:.6e},{:.6e},{},{},{}",
             st.center.x,
             st.center.y,
             front.x,
@@ -121,7 +128,8 @@ impl OilProbe {
             frac(m.on_skirt_mass),
             frac(m.shed_mass),
             m.bodies,
-            opt(m.gap)
+            opt(m.gap),
+            opt(freeboard)
         );
         let mut slick = String::new();
         for (x, th) in thickness_profile(&oil, self.bin) {
@@ -172,6 +180,14 @@ pub fn summarize(csv: &str, threshold: Real, particle_mass: Real) -> Value {
     );
     let last = rows.last().expect("rows");
     let t_end = last[t];
+    // The lowest freeboard over some rows, with its time (None for an oil.csv written before
+    // the column, or with no fluid at the face).
+    let fb = col("freeboard_m");
+    let lowest = |w: &[Vec<f64>]| {
+        w.iter()
+            .filter_map(|r| r.get(fb).filter(|f| f.is_finite()).map(|f| (*f, r[t])))
+            .reduce(|a, b| if b.0 < a.0 { b } else { a })
+    };
     // The last 10% of the run (at least the last row).
     let late: Vec<&Vec<f64>> = rows.iter().filter(|r| r[t] >= 0.9 * t_end).collect();
     let late_mean = late.iter().map(|r| r[rl]).sum::<f64>() / late.len() as f64;
@@ -198,8 +214,10 @@ pub fn summarize(csv: &str, threshold: Real, particle_mass: Real) -> Value {
             "time_s": rows[k][t],
             "escaped_fraction": rows[k][esc],
             "mode": mode,
+            "freeboard_lowest_before_m": lowest(w).map(|f| f.0),
         })
     });
+    let low = lowest(&rows);
     json!({
         "retention_length_m": last[rl],
         "retention_length_late_mean_m": late_mean,
@@ -208,6 +226,8 @@ pub fn summarize(csv: &str, threshold: Real, particle_mass: Real) -> Value {
         "failure_threshold": threshold,
         "failed": failure.is_some(),
         "failure": failure,
+        "freeboard_lowest_m": low.map(|f| f.0),
+        "freeboard_lowest_time_s": low.map(|f| f.1),
     })
 }
 
@@ -221,8 +241,9 @@ mod tests {
         for (k, (t, rl, e, a, b)) in rows.iter().enumerate() {
             let _ = writeln!(
                 s,
-                "{t},{k},0,0,0,0,{rl},0,1.9,0.02,0,{e},{},{a},{b},1,0",
-                e * 1.9
+                "{t},{k},0,0,0,0,{rl},0,1.9,0.02,0,{e},{},{a},{b},1,0,{}",
+                e * 1.9,
+                0.15 - t
             );
         }
         s
@@ -240,6 +261,27 @@ mod tests {
         ]);
         let v = summarize(&c, 0.01, 0.001);
         assert_eq!(v["failure"]["step"], 2);
+        // The freeboard column falls 0.15 - t: lowest at the last row, -0.15 m at 0.3 s; the
+        // failure at 0.2 s saw -0.05 m in its window.
+        assert!(
+            (v["freeboard_lowest_m"].as_f64().unwrap() + 0.15).abs() < 1e-12,
+            "{v}"
+        );
+        assert_eq!(v["freeboard_lowest_time_s"], 0.3);
+        assert!((v["failure"]["freeboard_lowest_before_m"].as_f64().unwrap() + 0.05).abs() < 1e-12);
+        // An oil.csv from before the freeboard column: no freeboard, the rest as it was.
+        let old: String = c
+            .lines()
+            .skip(1)
+            .map(|l| format!("{}\n", &l[..l.rfind(',').unwrap()]))
+            .collect();
+        let v0 = summarize(&format!("{OIL_HEADER}\n{old}"), 0.01, 0.001);
+        assert!(v0["freeboard_lowest_m"].is_null(), "{v0}");
+        assert_eq!(v0["failure"], {
+            let mut f = v["failure"].clone();
+            f["freeboard_lowest_before_m"] = Value::Null;
+            f
+        });
         assert_eq!(v["failure"]["mode"], "down the skirt's face");
         assert_eq!(v["retention_length_m"], 0.7);
         // With particles of 0.05 kg/m one particle is more than 1%: 0.038 kg/m is not enough.

@@ -403,6 +403,24 @@ pub fn report(run: &Path) -> Result<String> {
             "% of the oil's mass",
             esc,
         )?;
+        // (oil.csv from before 2026-12-24 has no freeboard column.)
+        if let Some(s) = t
+            .series("time_s", "freeboard_m", "freeboard", 0, 1.0, 0.0)
+            .filter(|s| !s.points.is_empty())
+        {
+            let zero = Series {
+                label: "the float's top: below it the surface stands over the float".into(),
+                points: s.points.iter().map(|p| (p.0, 0.0)).collect(),
+                line: true,
+                colour: 1,
+            };
+            plot(
+                "freeboard.png",
+                "Freeboard at the float's front face",
+                "float top less the surface ahead of it (m)",
+                vec![s, zero],
+            )?;
+        }
         let o = &summary["metrics"]["oil"];
         let _ = writeln!(md, "## Containment\n");
         let _ =
@@ -439,11 +457,31 @@ pub fn report(run: &Path) -> Result<String> {
             "- oil escaped at the end: {:.2}% of its mass",
             100.0 * o["escaped_fraction"].as_f64().unwrap_or(f64::NAN)
         );
+        if let (Some(f), Some(t)) = (
+            o["freeboard_lowest_m"].as_f64(),
+            o["freeboard_lowest_time_s"].as_f64(),
+        ) {
+            let _ = writeln!(
+                md,
+                "- freeboard at the float's front face (its top less the top of the highest water or oil within 2 dp ahead of it): lowest {f:.3} m, at t = {t:.1} s{}",
+                if f < 0.0 {
+                    " (negative: the surface stood above the float)"
+                } else {
+                    ""
+                }
+            );
+        }
         match o["failure"].as_object() {
             Some(f) => {
+                let before = f
+                    .get("freeboard_lowest_before_m")
+                    .and_then(|v| v.as_f64())
+                    .map_or(String::new(), |b| {
+                        format!("; the lowest freeboard over the ten steps before it {b:.3} m")
+                    });
                 let _ = writeln!(
                     md,
-                    "- failure (escaped oil over {}% and at least one particle) at output step {} (t = {:.1} s), the oil going {}",
+                    "- failure (escaped oil over {}% and at least one particle) at output step {} (t = {:.1} s), the oil going {}{before}",
                     100.0 * o["failure_threshold"].as_f64().unwrap_or(0.0),
                     f["step"],
                     f["time_s"].as_f64().unwrap_or(f64::NAN),

@@ -67,6 +67,20 @@ fn towed(name: &str, sets: &[&str]) -> (Case, std::path::PathBuf) {
         rl[rl.len() - 1]
     );
     assert_eq!(s["metrics"]["oil"]["failed"], false);
+    // The freeboard at the float's face: the float (0.30 m high, half out of the water) keeps
+    // its top above the water and oil in front of it at every output, and the summary's
+    // lowest is the column's.
+    let fb = col(&oil, "freeboard_m");
+    let top = b.float_height - b.draft();
+    assert!(
+        fb.iter().all(|f| *f > 0.0 && *f < top + 0.5 * c.dp),
+        "freeboard {fb:?} (the float's top {top} m above the water at rest)"
+    );
+    let low = fb.iter().copied().fold(f64::INFINITY, f64::min);
+    assert_eq!(
+        s["metrics"]["oil"]["freeboard_lowest_m"].as_f64(),
+        Some(low)
+    );
     (c, dir)
 }
 
@@ -87,6 +101,13 @@ fn towed_boom_floats_at_its_draft_and_holds_the_oil() {
         dz.abs() <= 0.05 * draft,
         "mean heave {dz:.4} m from the draft {draft} m ({:.1}%)",
         100.0 * dz.abs() / draft
+    );
+    // `report` gives the lowest freeboard and plots it.
+    let md = boomsph::report::report(&dir).unwrap();
+    assert!(
+        md.contains("- freeboard at the float's front face")
+            && dir.join("report/freeboard.png").exists(),
+        "{md}"
     );
 }
 
