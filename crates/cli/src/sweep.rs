@@ -435,6 +435,8 @@ struct Outcome {
     failure_step: Option<u64>,
     failure_time: Option<f64>,
     mode: String,
+    /// The lowest freeboard at the float's front face over the run (m; oil.csv's freeboard_m).
+    freeboard_lowest: Option<f64>,
     t_end: f64,
     /// The boom's heave and tow force from the end of the tow ramp to the end of the run.
     motion: Option<crate::report::BoomMotion>,
@@ -485,6 +487,7 @@ fn outcome(dir: &Path, case: &Case) -> Outcome {
         failure_step: o["failure"]["step"].as_u64(),
         failure_time: o["failure"]["time_s"].as_f64(),
         mode: o["failure"]["mode"].as_str().unwrap_or("").to_string(),
+        freeboard_lowest: o["freeboard_lowest_m"].as_f64(),
         t_end: v["time_physical_s"].as_f64().unwrap_or(0.0),
         motion: case
             .boom
@@ -543,7 +546,7 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
         .map(|(c, case)| outcome(&out.join(c.label()), case))
         .collect();
     let mut csv = String::from(
-        "run,boom,oil,speed_m_s,waves,dp_m,status,time_s,retention_length_m,retention_length_late_mean_m,escaped_fraction,failure_step,failure_time_s,failure_mode,reference_retention_length_m,retention_difference_rel,reference_failure_step,failure_step_difference,heave_mean_m,heave_lowest_m,heave_range_m,heave_period_s,tow_force_mean_N_per_m,skirt_load_heave_m,oil_volume_m2_per_m,reference_volume_scaled_m,retention_difference_volume_scaled_rel,pitch_mean_deg,pitch_largest_deg,build\n",
+        "run,boom,oil,speed_m_s,waves,dp_m,status,time_s,retention_length_m,retention_length_late_mean_m,escaped_fraction,failure_step,failure_time_s,failure_mode,reference_retention_length_m,retention_difference_rel,reference_failure_step,failure_step_difference,heave_mean_m,heave_lowest_m,heave_range_m,heave_period_s,freeboard_lowest_m,tow_force_mean_N_per_m,skirt_load_heave_m,oil_volume_m2_per_m,reference_volume_scaled_m,retention_difference_volume_scaled_rel,pitch_mean_deg,pitch_largest_deg,build\n",
     );
     for ((c, o), case) in all.iter().zip(&outcomes).zip(cases) {
         let r = find_ref(c);
@@ -564,7 +567,7 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
         };
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{},{:.3},{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{:.3},{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             c.label(),
             c.boom,
             c.oil,
@@ -587,6 +590,7 @@ fn write_results(s: &Sweep, all: &[Cell], cases: &[Case], out: &Path) -> Result<
             opt(o.motion.map(|m| m.heave_lowest), 4),
             opt(o.motion.map(|m| m.heave_range), 4),
             opt(o.motion.and_then(|m| m.heave_period), 2),
+            opt(o.freeboard_lowest, 4),
             opt(o.motion.map(|m| m.tow_force_mean), 1),
             opt(o.motion.and_then(|m| m.skirt_load_heave), 4),
             opt(o.oil_volume, 5),

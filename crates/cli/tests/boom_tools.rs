@@ -186,7 +186,8 @@ fn sweep_runs_the_matrix_once_and_tabulates_it() {
         assert!(
             num(r, "heave_lowest_m") <= num(r, "heave_mean_m")
                 && num(r, "tow_force_mean_N_per_m") > 0.0
-                && num(r, "heave_range_m") >= 0.0,
+                && num(r, "heave_range_m") >= 0.0
+                && num(r, "freeboard_lowest_m") > 0.0,
             "{r}"
         );
     }
