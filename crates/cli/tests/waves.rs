@@ -112,8 +112,7 @@ fn piston_wave_height_full_resolution() {
 /// needs: water went through the paddle from 0.15 s and the run stopped at 1.37 s with a
 /// particle in the tank's back wall (docs/validation.md, section 15). With the ghost nodes of a
 /// thin wall wet on one side put into the wet side (sph::boundary::normals) no fluid particle
-/// gets behind the paddle's front face by more than its stroke (a few mm in the ramp's first
-/// 1.6 s) and the run goes on.
+/// gets behind the paddle's front column in any output and the run goes on.
 #[test]
 fn a_four_particle_paddle_keeps_the_water_in_front() {
     let c = flume(
@@ -130,13 +129,18 @@ fn a_four_particle_paddle_keeps_the_water_in_front() {
         let path = e.unwrap().path();
         if path.extension().is_some_and(|x| x == "vtp") {
             let f = boomsph::output::read_vtp(&path).unwrap();
+            // The paddle's front column, dp/2 inside its face, wherever the stroke has put it.
+            let front = (0..f.pos.len())
+                .filter(|&i| f.kind[i] == 2)
+                .map(|i| f.pos[i][0])
+                .fold(f32::NEG_INFINITY, f32::max);
             let behind = (0..f.pos.len())
-                .filter(|&i| f.kind[i] == 0 && f.pos[i][0] < -0.01)
+                .filter(|&i| f.kind[i] == 0 && f.pos[i][0] < front)
                 .count();
             assert_eq!(
                 behind,
                 0,
-                "{}: {behind} fluid particles behind the paddle's face",
+                "{}: {behind} fluid particles behind the paddle's front column",
                 path.display()
             );
             frames += 1;
