@@ -87,8 +87,8 @@ fn piston_waves_have_the_dispersion_wavelength_and_little_reflection() {
 /// The validation 3 for T = 1.0 s, the shortest and most damped of its waves, at
 /// dp = 0.02 with the case's coefh 1.75 and 5 layers (about 12 minutes on one core):
 /// `cargo test --release --test waves -- --ignored`. 2.3% low (by `validate waves`, T = 1.5 s
-/// 1.9% and T = 2.0 s 1.7%: docs/validation.md, section 15; at coefh 1.5 T = 1.0 s was 5.4%
-/// low).
+/// 2.0% and T = 2.0 s 1.5%, rerun 2026-12-24 with the thin-paddle ghosts: docs/validation.md,
+/// section 15; at coefh 1.5 T = 1.0 s was 5.4% low).
 #[test]
 #[ignore]
 fn piston_wave_height_full_resolution() {
