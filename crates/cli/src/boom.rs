@@ -107,6 +107,38 @@ pub fn wave_encounter(c: &Case) -> Option<(String, PistonWaves, Real)> {
     Some((body.name.clone(), w, encounter))
 }
 
+/// How near the tow brings the boom to the wave maker: the name of the first body whose x makes
+/// waves, the smallest distance (m) from that body's face toward the boom (its largest x at
+/// rest) to the float's front face over the run (0 to `time.end`, along the (1 - cos) tow ramp),
+/// and the waves' length (m); None for a case without a boom, a wave maker, or a boom that is
+/// towed away from it.
+pub fn wave_maker_approach(c: &Case) -> Result<Option<(String, Real, Real)>> {
+    let (Some(b), Some((body, w))) = (c.boom.as_ref(), c.wave_maker()) else {
+        return Ok(None);
+    };
+    let face = match (&body.max, &body.points) {
+        (Some(hi), _) => hi[0],
+        (_, Some(p)) if !p.is_empty() => p.iter().map(|q| q[0]).fold(Real::MIN, Real::max),
+        _ => return Ok(None),
+    };
+    let Some((_, g)) = boom_body(c)? else {
+        return Ok(None);
+    };
+    if g.front_x < face || b.speed <= 0.0 {
+        return Ok(None);
+    }
+    let tow = sph::bodies::Motion::Tow {
+        speed: -b.speed,
+        ramp: b.ramp,
+    };
+    let (moved, _, _) = tow.at(c.time.end);
+    Ok(Some((
+        body.name.clone(),
+        g.front_x + moved - face,
+        w.wavelength(),
+    )))
+}
+
 /// The boom's still-water level (m): as set, or the top of the water lattice at the float.
 pub fn waterline(c: &Case, b: &Boom) -> Result<Real> {
     match b.waterline.or_else(|| lattice_water_level(c, b.x)) {
@@ -271,6 +303,42 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The paper's tank: at 0.50 m/s for 30 s the float's front face (16.85 m at dp = 0.02)
+    /// ends 0.5 (30 - 1.5) = 14.25 m further on, 2.60 m from the paddle's face at x = 0 (0.43 of
+    /// the 6.12 m waves), and `check` warns; at 0.30 m/s (8.55 m on, 8.31 m off) it does not; in
+    /// calm water (no wave maker) there is nothing to measure.
+    #[test]
+    fn how_near_the_tow_brings_the_boom_to_the_wave_maker() -> Result<()> {
+        let at = |sets: &[&str]| -> Result<Option<(String, Real, Real)>> {
+            let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+            wave_maker_approach(&crate::case::load(&crate::case::source("boom")?, &sets)?)
+        };
+        let (name, gap, length) = at(&["boom.speed=0.5"])?.unwrap();
+        assert_eq!(name, "paddle");
+        assert!(
+            (gap - 2.60).abs() < 0.011 && (length - 6.121).abs() < 1e-3,
+            "{gap} {length}"
+        );
+        let (_, gap, _) = at(&[])?.unwrap();
+        assert!((gap - 8.31).abs() < 0.011, "{gap}");
+        let calm = crate::case::load(&crate::case::source("boom-short")?, &[])?;
+        assert!(calm.wave_maker().is_none() && wave_maker_approach(&calm)?.is_none());
+        let warned = |sets: &[&str]| -> Result<bool> {
+            let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+            let mut sets = sets;
+            sets.extend([
+                "dp=0.08".to_string(),
+                "time.settle=0".into(),
+                "boom.settled_mass=false".into(),
+            ]);
+            let c = crate::case::load(&crate::case::source("boom")?, &sets)?;
+            let s = crate::setup::build(&c)?;
+            Ok(s.warnings.iter().any(|w| w.contains("of the wave maker")))
+        };
+        assert!(warned(&["boom.speed=0.5"])? && !warned(&[])?);
+        Ok(())
     }
 
     /// `boom.tow_point` puts the line at the float's centre or the skirt's tip, or leaves it at

@@ -1394,7 +1394,7 @@ pub fn build(c: &Case) -> Result<Setup> {
     {
         if b.heave == "free" && (encounter / heave - 1.0).abs() < 0.25 {
             warnings.push(format!(
-                "boom: towed at {} m/s through waves of period {} s (L = {:.3} m, c = {:.3} m/s) it meets a crest every {:.2} s, within 25% of its heave period (about {:.2} s: its mass {:.0} kg/m, doubled by the water moving with it, over rho g W = {:.0} N/m2): its heave may resonate and grow to several wave heights, enough to put oil over the float (docs/results.md, \"What sets the late failures\"); another wave period or speed moves the two apart (in the paper's tank at 0.50 m/s, waves of the same height and T = 1.4 s left booms A, D and E holding to 30 s at dp = 0.04 m where T = 2 s failed them late: docs/results.md, \"Off the resonance, and in calm water\")",
+                "boom: towed at {} m/s through waves of period {} s (L = {:.3} m, c = {:.3} m/s) it meets a crest every {:.2} s, within 25% of its heave period (about {:.2} s: its mass {:.0} kg/m, doubled by the water moving with it, over rho g W = {:.0} N/m2): its heave may resonate and grow to several wave heights and take its freeboard (in the paper's tank at 0.50 m/s booms A, D and E heave by 1.5 to 2.8 of the 0.10 m waves with T = 2 s, by 0.6 to 1.1 with T = 1.4 s: docs/results.md, \"What sets the late failures\" and \"Off the resonance, and in calm water\"); another wave period or speed moves the two apart",
                 b.speed,
                 w.period,
                 w.wavelength(),
@@ -1403,6 +1403,20 @@ pub fn build(c: &Case) -> Result<Setup> {
                 heave,
                 mass,
                 stiffness
+            ));
+        }
+    }
+    // A boom towed to within a wavelength of the wave maker: the waves it reflects stand
+    // between it and the paddle, which does not absorb them, and its motion grows (in the
+    // paper's tank at 0.50 m/s, from 0.65 wavelengths: docs/results.md).
+    if let Some((paddle, gap, length)) = crate::boom::wave_maker_approach(c)? {
+        // (One that reaches the paddle is warned of by the contact check.)
+        if gap > 0.0 && gap < length {
+            warnings.push(format!(
+                "boom: towed at {} m/s to t = {} s, its front face comes within {gap:.2} m of the wave maker `{paddle}`'s face, {:.2} of the waves' length ({length:.3} m): there the waves the boom reflects stand between it and the paddle, which does not absorb them, and its heave grows (in the paper's tank at 0.50 m/s boom D failed at step 281, 0.58 wavelengths from the paddle, and held to 30 s with the paddle 6 m further back: docs/results.md, \"The late failures are the tank's end\"); start the boom further from the paddle, end the run sooner or lengthen the tank",
+                c.boom.as_ref().map_or(0.0, |b| b.speed),
+                c.time.end,
+                gap / length
             ));
         }
     }
