@@ -119,9 +119,14 @@ pub struct OilMetrics {
 /// highest fluid particle (water or oil, its centre plus dp/2) within 2 dp ahead of the face
 /// at `front_x` (the boom is towed toward -x, so ahead is x < front_x); negative when the
 /// surface there stands above the float (overtopping); None with no fluid there.
-pub fn freeboard(fluid: &[Vector], front_x: Real, top_z: Real, dp: Real) -> Option<Real> {
+pub fn freeboard(
+    fluid: impl IntoIterator<Item = Vector>,
+    front_x: Real,
+    top_z: Real,
+    dp: Real,
+) -> Option<Real> {
     fluid
-        .iter()
+        .into_iter()
         .filter(|p| p.x < front_x && p.x >= front_x - 2.0 * dp)
         .map(|p| p.y)
         .reduce(Real::max)
@@ -295,16 +300,16 @@ mod tests {
             })
             .filter(|p| p.x < 5.0)
             .collect();
-        let f = freeboard(&w, 5.0, 2.15, DP).unwrap();
+        let f = freeboard(w.iter().copied(), 5.0, 2.15, DP).unwrap();
         assert!((f - 0.15).abs() < 1e-12, "{f}");
         w.push(Vector::new(5.0 - 3.0 * DP, 2.5));
         w.push(Vector::new(5.0 + 0.5 * DP, 2.5));
-        let f = freeboard(&w, 5.0, 2.15, DP).unwrap();
+        let f = freeboard(w.iter().copied(), 5.0, 2.15, DP).unwrap();
         assert!((f - 0.15).abs() < 1e-12, "{f}");
         w.push(Vector::new(5.0 - 0.4 * DP, 2.16));
-        let f = freeboard(&w, 5.0, 2.15, DP).unwrap();
+        let f = freeboard(w.iter().copied(), 5.0, 2.15, DP).unwrap();
         assert!((f + 0.02).abs() < 1e-12, "{f}");
-        assert_eq!(freeboard(&w, 2.0, 2.15, DP), None);
+        assert_eq!(freeboard(w.iter().copied(), 2.0, 2.15, DP), None);
     }
 
     /// A slick of 40 particles against the boom is 40 dp = 0.8 m long, two rows thick.

@@ -101,8 +101,8 @@ impl OilProbe {
             self.geom.front_x,
             self.geom.float_bottom + self.geom.float_height,
         ));
-        let fluid: Vec<Vector> = p.fluid_range().map(|i| p.pos[i]).collect();
-        let freeboard = crate::boom::metrics::freeboard(&fluid, front.x, top.y, self.dp);
+        let fluid = p.fluid_range().map(|i| p.pos[i]);
+        let freeboard = crate::boom::metrics::freeboard(fluid, front.x, top.y, self.dp);
         let t = s.time();
         let frac = |x: Real| {
             if m.total_mass > 0.0 {
