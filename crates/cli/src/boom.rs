@@ -116,11 +116,11 @@ pub fn wave_maker_approach(c: &Case) -> Result<Option<(String, Real, Real)>> {
     let (Some(b), Some((body, w))) = (c.boom.as_ref(), c.wave_maker()) else {
         return Ok(None);
     };
-    let face = match (&body.max, &body.points) {
-        (Some(hi), _) => hi[0],
-        (_, Some(p)) if !p.is_empty() => p.iter().map(|q| q[0]).fold(Real::MIN, Real::max),
-        _ => return Ok(None),
-    };
+    let outline = crate::setup::body_outline(body);
+    if outline.is_empty() {
+        return Ok(None);
+    }
+    let face = outline.iter().map(|q| q.x).fold(Real::MIN, Real::max);
     let Some((_, g)) = boom_body(c)? else {
         return Ok(None);
     };

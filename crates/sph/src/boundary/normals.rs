@@ -19,7 +19,7 @@
 //! the dry side, see no fluid and hold rho0, and the fluid on the wet side, whose kernel reaches
 //! them, is pushed from the wall by only part of the thickness it needs (the `waves` case at
 //! dp = 0.025 m, a 4-particle paddle at a reach of 4.95 dp, leaked water through the paddle from
-//! 0.4 s). So a particle whose ghost lands where no fluid starts mirrors instead across a face
+//! 0.15 s). So a particle whose ghost lands where no fluid starts mirrors instead across a face
 //! on its other side (facing the other way) whose ghost does land in fluid, if the first fluid
 //! row beyond that face, half a spacing out, lies within the kernel's reach of it.
 //!
