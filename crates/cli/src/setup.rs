@@ -1097,6 +1097,12 @@ pub fn build(c: &Case) -> Result<Setup> {
     if wall_pts.is_empty() {
         warnings.push("the case has no walls: the fluid will fall freely".into());
     }
+    if c.physics.xsph > 0.0 {
+        warnings.push(format!(
+            "physics.xsph = {}: XSPH moves particles without changing their densities, so the water loses volume where the smoothed flow converges (a towed box sank 86 mm at 1.0); it takes no surface water under a towed body once that loss is taken out (docs/physics.md, \"XSPH\")",
+            c.physics.xsph
+        ));
+    }
     // Fluid near a sloping or curved face (of a wall or a body) is off the walls' lattice: its
     // distance to the face is not an odd multiple of dp/2.
     let h_est = c.smoothing_length();
@@ -1631,6 +1637,27 @@ mod tests {
     }
 
     const HEAD: &str = "name = \"t\"\ndp = 0.01\n[time]\nend = 0.1\noutput = 0.1\n";
+
+    /// `check` warns whenever XSPH is on, and not when it is off.
+    #[test]
+    fn xsph_is_warned_of() {
+        let text = |x: f64| {
+            format!(
+                "{HEAD}[physics]\nxsph = {x}\n[[geometry.fluid]]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [0.2, 0.1]\n\
+                 [[geometry.wall]]\nshape = \"tank\"\nmin = [0.0, 0.0]\nmax = [0.2, 0.2]\nlayers = 2\n"
+            )
+        };
+        let count = |x: f64| {
+            build(&case(&text(x)))
+                .unwrap()
+                .warnings
+                .iter()
+                .filter(|w| w.starts_with("physics.xsph = "))
+                .count()
+        };
+        assert_eq!(count(0.5), 1);
+        assert_eq!(count(0.0), 0);
+    }
 
     /// A box towed at 0.5 m/s from 0.6 m in front of a tank's end wall meets it after about
     /// 1.2 s: `check` says so when the
