@@ -482,11 +482,15 @@ pub fn towed_surface_layer(run: &Path) -> Result<Option<(f64, f64)>> {
 
 /// The highest fluid particle's z in a frame (m); minus infinity without fluid.
 fn fluid_top(f: &crate::output::Frame) -> f64 {
-    f.pos
-        .iter()
-        .zip(&f.kind)
-        .filter(|(_, k)| **k == 0)
-        .map(|(p, _)| p[1] as f64)
+    fluid_top_where(f, |i| f.kind[i] == 0)
+}
+
+/// The highest z (m) of the frame's particles `i` for which `counted(i)`; minus infinity
+/// without any.
+fn fluid_top_where(f: &crate::output::Frame, counted: impl Fn(usize) -> bool) -> f64 {
+    (0..f.pos.len())
+        .filter(|&i| counted(i))
+        .map(|i| f.pos[i][1] as f64)
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
@@ -689,10 +693,7 @@ pub fn rows_past_a_face(
     }
     let counted =
         |i: usize| first.kind[i] == 0 && (skip.is_none() || first.phase.get(i) != skip.as_ref());
-    let top = (0..first.pos.len())
-        .filter(|&i| counted(i))
-        .map(|i| first.pos[i][1] as f64)
-        .fold(f64::NEG_INFINITY, f64::max);
+    let top = fluid_top_where(first, counted);
     let start: std::collections::HashMap<u32, [f32; 2]> = (0..first.pos.len())
         .filter(|&i| counted(i))
         .map(|i| (first.id[i], first.pos[i]))
@@ -767,8 +768,8 @@ pub fn held_per_metre(rows: &[SweptRow], dp: f64) -> f64 {
 /// fitted to nine towed-box runs (docs/validation.md, section 14, "How the held water scales"):
 /// held / D = 0.49 (dp / D)^0.55 (U / sqrt(g D))^-0.51, for spacing `dp` (m), draft `draft` (m, the
 /// depth of the body's lowest point under the still water), speed `speed` (m/s) and gravity `g`
-/// (m/s^2). Fitted on drafts of 0.1-0.2 m, speeds 0.15-1.0 m/s and dp 0.0125-0.025 m (within 8%
-/// there); carried to the paper's booms (0.9 m deep, 0.30 m/s, dp 0.03 m) it gives 0.22 m where
+/// (m/s^2). Fitted on drafts of 0.1-0.2 m, speeds 0.15-1.0 m/s and dp 0.0125-0.025 m at coefh
+/// 1.75 (within 8% there; coefh 1.0-1.5 hold within 12% of it at dp = 0.025 m); carried to the paper's booms (0.9 m deep, 0.30 m/s, dp 0.03 m) it gives 0.22 m where
 /// they hold 0.13-0.14 m. None for a body that is not in the water or not moving.
 pub fn held_water_estimate(dp: f64, draft: f64, speed: f64, g: f64) -> Option<f64> {
     if !(draft > 0.0 && speed > 0.0 && dp > 0.0 && g > 0.0) {
