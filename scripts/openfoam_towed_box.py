@@ -20,7 +20,8 @@ rest in the same mesh. The case writes the force on the box every step
   python3 scripts/openfoam_towed_box.py --measure runs/of-tow --still runs/of-still --average 10
 
 --scale 0.67 gives the coarser mesh of the mesh check, --freeboard 0.03 a box 3 cm above the
-water instead of 10 (less air held up ahead of it); each needs its own still twin.
+water instead of 10 (less air held up ahead of it), --turbulence the k-omega SST model instead
+of laminar flow; each of the first two needs its own still twin.
 
 --measure prints the vertical force averaged over the last --average seconds (default 5), the
 squat it means against the still box's (the force lost over rho g times the box's width), and
@@ -108,7 +109,44 @@ def block_mesh(scale, freeboard):
     return body
 
 
-def write_case(case, speed, end_time, scale, freeboard):
+def write_turbulence_fields(case, speed):
+    """k, omega and nut for the k-omega SST model: 1% turbulence intensity at the inlet, a
+    length scale of the draft, wall functions on the box and the bed."""
+    k = max(1.5 * (0.01 * speed) ** 2, 1e-8)
+    omega = k ** 0.5 / (0.09 ** 0.25 * DRAFT)
+    for name, dims, value, wall in [
+        ("k", "[0 2 -2 0 0 0 0]", k, "kqRWallFunction"),
+        ("omega", "[0 0 -1 0 0 0 0]", omega, "omegaWallFunction"),
+    ]:
+        write(case, f"0/{name}", "volScalarField", name, f"""
+dimensions {dims};
+internalField uniform {value};
+boundaryField
+{{
+    inlet {{ type fixedValue; value uniform {value}; }}
+    outlet {{ type inletOutlet; inletValue uniform {value}; value uniform {value}; }}
+    atmosphere {{ type inletOutlet; inletValue uniform {value}; value uniform {value}; }}
+    bottom {{ type {wall}; value uniform {value}; }}
+    box {{ type {wall}; value uniform {value}; }}
+    frontAndBack {{ type empty; }}
+}}
+""")
+    write(case, "0/nut", "volScalarField", "nut", """
+dimensions [0 2 -1 0 0 0 0];
+internalField uniform 0;
+boundaryField
+{
+    inlet { type calculated; value uniform 0; }
+    outlet { type calculated; value uniform 0; }
+    atmosphere { type calculated; value uniform 0; }
+    bottom { type nutkWallFunction; value uniform 0; }
+    box { type nutkWallFunction; value uniform 0; }
+    frontAndBack { type empty; }
+}
+""")
+
+
+def write_case(case, speed, end_time, scale, freeboard, turbulence=False):
     os.makedirs(case, exist_ok=True)
     write(case, "system/blockMeshDict", "dictionary", "blockMeshDict", block_mesh(scale, freeboard))
     write(case, "system/controlDict", "dictionary", "controlDict", f"""
@@ -170,7 +208,10 @@ divSchemes
     div(phi,alpha) Gauss vanLeer;
     div(phirb,alpha) Gauss linear;
     div(((rho*nuEff)*dev2(T(grad(U))))) Gauss linear;
+    div(phi,k) Gauss linearUpwind grad(k);
+    div(phi,omega) Gauss linearUpwind grad(omega);
 }
+wallDist { method meshWave; }
 laplacianSchemes { default Gauss linear corrected; }
 interpolationSchemes { default linear; }
 snGradSchemes { default corrected; }
@@ -186,7 +227,7 @@ solvers
     "pcorr.*" { solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0; }
     p_rgh { solver GAMG; smoother DIC; tolerance 1e-7; relTol 0.01; }
     p_rghFinal { $p_rgh; relTol 0; }
-    "U.*" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-7; relTol 0; }
+    "(U|k|omega).*" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-7; relTol 0; }
 }
 PIMPLE
 {
@@ -207,8 +248,13 @@ regions
 """)
     write(case, "constant/g", "uniformDimensionedVectorField", "g",
           "dimensions [0 1 -2 0 0 0 0];\nvalue (0 -9.81 0);\n")
-    write(case, "constant/turbulenceProperties", "dictionary", "turbulenceProperties",
-          "simulationType laminar;\n")
+    if turbulence:
+        write(case, "constant/turbulenceProperties", "dictionary", "turbulenceProperties",
+              "simulationType RAS;\nRAS { RASModel kOmegaSST; turbulence on; printCoeffs on; }\n")
+        write_turbulence_fields(case, speed)
+    else:
+        write(case, "constant/turbulenceProperties", "dictionary", "turbulenceProperties",
+              "simulationType laminar;\n")
     write(case, "constant/transportProperties", "dictionary", "transportProperties", """
 phases (water air);
 water { transportModel Newtonian; nu 1e-06; rho 1000; }
@@ -262,7 +308,8 @@ boundaryField
     frontAndBack {{ type empty; }}
 }}
 """)
-    print(f"wrote {case}: tow speed {speed} m/s, {end_time} s, mesh scale {scale}, freeboard {freeboard} m")
+    print(f"wrote {case}: tow speed {speed} m/s, {end_time} s, mesh scale {scale}, freeboard {freeboard} m, "
+          f"{'k-omega SST' if turbulence else 'laminar'}")
 
 
 def read_forces(case):
@@ -341,12 +388,13 @@ if __name__ == "__main__":
     cli.add_argument("--scale", type=float, default=1.0, help="cell counts times this (mesh study)")
     cli.add_argument("--freeboard", type=float, default=0.1,
                      help="the box's height above the still level (m; 0.1 is the case's box)")
+    cli.add_argument("--turbulence", action="store_true", help="k-omega SST instead of laminar")
     cli.add_argument("--measure", metavar="CASE")
     cli.add_argument("--still", metavar="CASE")
     cli.add_argument("--average", type=float, default=5.0)
     a = cli.parse_args()
     if a.write:
-        write_case(a.write, a.speed, a.end, a.scale, a.freeboard)
+        write_case(a.write, a.speed, a.end, a.scale, a.freeboard, a.turbulence)
     elif a.measure:
         measure(a.measure, a.still, a.average)
     else:
