@@ -19,6 +19,8 @@ rest in the same mesh. The case writes the force on the box every step
   (cd runs/of-still && blockMesh && setFields && interFoam) > runs/of-still.log
   python3 scripts/openfoam_towed_box.py --measure runs/of-tow --still runs/of-still --average 10
 
+A case runs on two cores with (cd CASE && decomposePar && mpirun -np 2 interFoam -parallel);
+the finest mesh of the check (--scale 1.5 --end 10) took 17 min so.
 --scale 0.67 gives the coarser mesh of the mesh check, --freeboard 0.03 a box 3 cm above the
 water instead of 10 (less air held up ahead of it), --turbulence the k-omega SST model instead
 of laminar flow; each of the first two needs its own still twin.
@@ -199,6 +201,9 @@ functions
     }}
 }}
 """)
+    # For a run on two cores: decomposePar, then mpirun -np 2 interFoam -parallel.
+    write(case, "system/decomposeParDict", "dictionary", "decomposeParDict",
+          "numberOfSubdomains 2;\nmethod simple;\ncoeffs { n (2 1 1); }\n")
     write(case, "system/fvSchemes", "dictionary", "fvSchemes", """
 ddtSchemes { default Euler; }
 gradSchemes { default Gauss linear; }
