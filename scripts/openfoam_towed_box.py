@@ -25,10 +25,10 @@ the finest mesh of the check (--scale 1.5 --end 10) took 17 min so.
 water instead of 10 (less air held up ahead of it), --turbulence the k-omega SST model instead
 of laminar flow; each of the first two needs its own still twin.
 
---measure prints the vertical force averaged over the last --average seconds (default 5), the
-squat it means against the still box's (the force lost over rho g times the box's width), and
-the flux lost over the draft two to three drafts ahead of the face, the integral of 1 - u/U from
-the still level to the keel's depth, as boomsph's validate_bodies::flow_ahead measures it.
+--measure prints the vertical force's time mean over the last --average seconds (default 5), the
+squat it means against the still box's mean over its own last 5 s (the force lost over rho g
+times the box's width), and the flux lost over the draft two to three drafts ahead of the
+face, the integral of 1 - u/U from the still level to the keel's depth, as boomsph's validate_bodies::flow_ahead measures it.
 """
 import argparse
 import os
@@ -38,6 +38,7 @@ RHO, G, B, DRAFT = 1000.0, 9.81, 0.3, 0.1
 X0, XA, XB, X1 = -4.0, 0.0, 0.3, 6.0
 Y0, YA, YB, Y1 = 0.0, 0.9, 1.1, 1.3
 LEVEL = 1.0
+STILL_AVERAGE = 5.0
 
 HEADER = """FoamFile
 {{
@@ -85,11 +86,11 @@ def block_mesh(scale, freeboard):
     inlet = [quad(vid(0, j + 1, 0), vid(0, j, 0)) for j in range(3)]
     outlet = [quad(vid(3, j, 0), vid(3, j + 1, 0)) for j in range(3)]
     bottom = [quad(vid(i, 0, 0), vid(i + 1, 0, 0)) for i in range(3)]
-    top = [quad(vid(i + 1, 3, 0), vid(i, 3, 0)) for i in range(3)]
+    atmosphere = [quad(vid(i + 1, 3, 0), vid(i, 3, 0)) for i in range(3)]
     box = [quad(vid(1, 1, 0), vid(1, 2, 0)),   # front face x = 0
            quad(vid(2, 2, 0), vid(2, 1, 0)),   # back face x = 0.3
            quad(vid(2, 1, 0), vid(1, 1, 0)),   # keel y = 0.9
-           quad(vid(1, 2, 0), vid(2, 2, 0))]   # deck y = 1.1
+           quad(vid(1, 2, 0), vid(2, 2, 0))]   # deck y = LEVEL + freeboard
 
     def patch(name, kind, faces):
         return f"    {name}\n    {{\n        type {kind};\n        faces\n        (\n" + \
@@ -105,7 +106,7 @@ def block_mesh(scale, freeboard):
     body = "convertToMeters 1;\n\nvertices\n(\n" + "".join(f"    ({x} {y} {z})\n" for x, y, z in verts) + ");\n\n"
     body += "blocks\n(\n" + "\n".join(blocks) + "\n);\n\nedges ();\n\nboundary\n(\n"
     body += patch("inlet", "patch", inlet) + patch("outlet", "patch", outlet)
-    body += patch("bottom", "wall", bottom) + patch("atmosphere", "patch", top)
+    body += patch("bottom", "wall", bottom) + patch("atmosphere", "patch", atmosphere)
     body += patch("box", "wall", box) + patch("frontAndBack", "empty", front_back)
     body += ");\n"
     return body
@@ -321,6 +322,8 @@ def read_forces(case):
     """(time, total vertical force N per metre) rows of the forces function object."""
     rows = []
     base = os.path.join(case, "postProcessing", "forces")
+    if not os.path.isdir(base):
+        sys.exit(f"{case}: no postProcessing/forces (run interFoam in the case first)")
     for start in sorted(os.listdir(base), key=float):
         path = os.path.join(base, start, "force.dat")
         for line in open(path):
@@ -332,10 +335,15 @@ def read_forces(case):
 
 
 def mean_force(case, average):
+    """The vertical force's time mean over the run's last `average` seconds (N/m; the
+    samples' time steps vary, so each interval is weighted by its length), and the end time."""
     rows = read_forces(case)
     t_end = rows[-1][0]
-    sel = [f for t, f in rows if t >= t_end - average]
-    return sum(sel) / len(sel), t_end
+    sel = [(t, f) for t, f in rows if t >= t_end - average]
+    if len(sel) < 2:
+        sys.exit(f"{case}: fewer than two force samples in the last {average} s")
+    area = sum(0.5 * (f0 + f1) * (t1 - t0) for (t0, f0), (t1, f1) in zip(sel, sel[1:]))
+    return area / (sel[-1][0] - sel[0][0]), t_end
 
 
 def deficit(case, speed, average):
@@ -374,7 +382,8 @@ def measure(case, still, average):
         if line.strip().startswith("internalField"):
             speed = float(line.split("(")[1].split()[0])
     if still:
-        f_still, t_still = mean_force(still, average)
+        # The box at rest is steady once the first second's settling is over: its last 5 s.
+        f_still, _ = mean_force(still, STILL_AVERAGE)
         squat = (f_still - f_tow) / (RHO * G * B)
         print(f"{still}: {f_still:.2f} N/m at rest (Archimedes: {RHO * G * B * DRAFT:.2f}); "
               f"squat {squat * 1000:+.2f} mm ({squat / DRAFT * 100:+.2f}% of the draft; + is down)")

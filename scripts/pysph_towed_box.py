@@ -38,6 +38,7 @@ particle files; no PySPH needed), so that the two codes are measured by one piec
 
 (PySPH reports no line at its last step: run to --tend 4.1 for the line at 4.0 s.)
 """
+import os
 import re
 import sys
 import xml.etree.ElementTree as ET
@@ -105,8 +106,8 @@ def read_vtp(path):
 
 
 def measure_boomsph(run, dp):
-    """Prints flow_ahead every 0.5 s of a boomsph run folder (its parts.pvd and particle files)."""
-    import os
+    """Prints flow_ahead every 0.5 s of a boomsph run folder (its parts.pvd and particle files):
+    a towed-box run at this script's tow speed U (0.3 m/s), its body 0 the box."""
     if not os.path.exists(f"{run}/parts.pvd"):
         sys.exit(f"{run}: no parts.pvd (a boomsph run folder of the towed box is expected)")
     frames = [(float(d.get("timestep")), d.get("file")) for d in ET.parse(f"{run}/parts.pvd").getroot().iter("DataSet")]
