@@ -21,6 +21,14 @@ boom's cells are taken out of it (topoSet, subsetMesh), so its faces are steps o
   (cd runs/of-boom-C && ./Allrun) > runs/of-boom-C.log      # mesh, fields, interFoam on 2 cores
   python3 scripts/openfoam_towed_boom.py --measure runs/of-boom-C --still runs/of-boom-C0
 
+--ahead CASE [--average 5] [--every 2] prints the water ahead of the boom as boomsph report
+does for a boom run ("Water ahead of the boom": the mean x velocity as a share of the tow speed
+moving with the boom, by distance ahead of the float's front face and depth below the local
+top of the water), from vertical lines sampled every 0.5 s (postProcessing/ahead), over the
+last --average seconds, and the top 0.1 m's share in each window over each --every seconds;
+--ahead-length L puts the inlet L m ahead of the front face instead of 6 (for long tows, so
+that the inlet's fixed inflow does not reach the water ahead of the boom).
+
 --measure prints the time means of the boom's drag and vertical force over the last --average
 seconds (default 5), the tow's vertical load against the boom at rest (over its own last 3 s),
 the sinkage that load would give a free boom (the load over rho g times the float's width), and
@@ -40,13 +48,14 @@ import math
 import os
 import sys
 import tomllib
+from typing import NamedTuple
 
 from openfoam_towed_box import (control_dict, mean_force, write, write_fields, write_numerics,
                                write_set_fields)
 
 RHO, G = 1000.0, 9.81
 DEPTH = 2.25
-FLOAT_W, FLOAT_H, FLOAT_DRAFT = 0.3, 0.3, 0.15
+FLOAT_SIZE, FLOAT_DRAFT = 0.3, 0.15
 SKIRT_HEIGHT, SKIRT_T, ANGLE = 0.75, 0.04, 45.0
 H1 = {"A": 0.75, "B": 0.375, "C": 0.5, "D": 0.375, "E": 0.5}
 STILL_AVERAGE = 3.0
@@ -54,46 +63,74 @@ STILL_AVERAGE = 3.0
 # each is the 1 cm region around the boom and the surface.
 XS = [-6.0, -0.6, 0.7, 8.0]
 YS = [0.0, 1.2, 2.45, 2.6]
+# The water ahead of the boom (boomsph report's "Water ahead of the boom"): vertical lines of
+# samples every 0.25 m from 0.5 m ahead of the float's front face, windows of distance ahead and
+# bands of depth below the local top of the water (alpha.water = 0.5), the same as the report's.
+AHEAD_WINDOWS = [(0.5, 1.5), (2.0, 3.0), (4.0, 6.0)]
+AHEAD_BANDS = [(0.0, 0.1), (0.1, 0.2), (0.2, 0.4), (0.4, 0.6)]
+AHEAD_EVERY = 0.5
 
 
-def skirt_centreline(kind):
-    """The skirt's centre line from the middle of the float's bottom downward: a list of (x, y)."""
-    top = (FLOAT_W / 2, DEPTH - FLOAT_DRAFT)
-    h1 = H1[kind]
-    h2 = SKIRT_HEIGHT - h1
-    kink = (top[0], top[1] - h1)
-    pts = [top, kink]
-    a = math.radians(ANGLE)
-    if kind in ("B", "C"):
-        pts.append((kink[0] - h2 * math.tan(a), kink[1] - h2))
-    elif kind in ("D", "E"):
-        r = h2 / math.sin(a)
-        for i in range(1, 16):
-            th = a * i / 15
-            pts.append((kink[0] - r * (1 - math.cos(th)), kink[1] - r * math.sin(th)))
-    return pts
+class Boom(NamedTuple):
+    """A boom of type `kind` (A-E): a square float `float_size` m wide and high at the draft
+    FLOAT_DRAFT, its front face at x = 0, and a skirt `skirt_t` m thick (m)."""
+    kind: str
+    float_size: float = FLOAT_SIZE
+    skirt_t: float = SKIRT_T
+
+    def skirt_centreline(self):
+        """The skirt's centre line from the middle of the float's bottom downward: a list of
+        (x, y) (m)."""
+        top = (self.float_size / 2, DEPTH - FLOAT_DRAFT)
+        h1 = H1[self.kind]
+        h2 = SKIRT_HEIGHT - h1
+        kink = (top[0], top[1] - h1)
+        pts = [top, kink]
+        a = math.radians(ANGLE)
+        if self.kind in ("B", "C"):
+            pts.append((kink[0] - h2 * math.tan(a), kink[1] - h2))
+        elif self.kind in ("D", "E"):
+            r = h2 / math.sin(a)
+            for i in range(1, 16):
+                th = a * i / 15
+                pts.append((kink[0] - r * (1 - math.cos(th)), kink[1] - r * math.sin(th)))
+        return pts
+
+    def forward_reach(self):
+        """How far the skirt's foot reaches ahead of its vertical part (m)."""
+        pts = self.skirt_centreline()
+        return pts[1][0] - min(x for x, _ in pts)
+
+    def write_type(self, case):
+        """The boom-type file that --measure reads the boom back from."""
+        with open(os.path.join(case, "boom-type"), "w") as f:
+            f.write(f"{self.kind} {self.float_size} {self.skirt_t}\n")
+
+    @staticmethod
+    def read_type(case):
+        if not os.path.isfile(os.path.join(case, "boom-type")):
+            sys.exit(f"{case}: not a case written by this script (no boom-type file)")
+        with open(os.path.join(case, "boom-type")) as f:
+            kind, size, thickness = f.read().split()
+        return Boom(kind, float(size), float(thickness))
 
 
-def forward_reach(kind):
-    pts = skirt_centreline(kind)
-    return pts[1][0] - min(x for x, _ in pts)
-
-
-def topo_set(kind):
+def topo_set(boom):
     """topoSet actions: the cells inside the float and along each piece of the skirt, then the
     rest (the fluid), which subsetMesh keeps."""
+    w, t = boom.float_size, boom.skirt_t
     acts = [f"""    {{ name boomCells; type cellSet; action new; source boxToCell;
-      box (0 {DEPTH - FLOAT_DRAFT} -1) ({FLOAT_W} {DEPTH - FLOAT_DRAFT + FLOAT_H} 2); }}"""]
-    pts = skirt_centreline(kind)
+      box (0 {DEPTH - FLOAT_DRAFT} -1) ({w} {DEPTH - FLOAT_DRAFT + w} 2); }}"""]
+    pts = boom.skirt_centreline()
     for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
         length = math.hypot(x1 - x0, y1 - y0)
         ux, uy = (x1 - x0) / length, (y1 - y0) / length
         nx, ny = -uy, ux
         # Each piece reaches half a thickness past its ends, so that the pieces overlap at a bend.
-        ox = x0 - 0.5 * SKIRT_T * (nx + ux)
-        oy = y0 - 0.5 * SKIRT_T * (ny + uy)
-        ix, iy = ux * (length + SKIRT_T), uy * (length + SKIRT_T)
-        jx, jy = nx * SKIRT_T, ny * SKIRT_T
+        ox = x0 - 0.5 * t * (nx + ux)
+        oy = y0 - 0.5 * t * (ny + uy)
+        ix, iy = ux * (length + t), uy * (length + t)
+        jx, jy = nx * t, ny * t
         acts.append(f"""    {{ name boomCells; type cellSet; action add; source rotatedBoxToCell;
       origin ({ox:.6f} {oy:.6f} -1); i ({ix:.6f} {iy:.6f} 0); j ({jx:.6f} {jy:.6f} 0); k (0 0 3); }}""")
     acts.append("""    { name fluid; type cellSet; action new; source cellToCell; set boomCells; }
@@ -101,13 +138,16 @@ def topo_set(kind):
     return "actions\n(\n" + "\n".join(acts) + "\n);\n"
 
 
-def block_mesh(scale):
+def block_mesh(scale, ahead=-XS[0]):
     """Nine blocks, graded: 1 cm cells over x -0.6..0.7 and y 1.2..2.45 (the boom and the
     surface), coarser toward the inlet, the outlet and the bed; `scale` multiplies every
-    count."""
-    verts = [(x, y, z) for z in (0.0, 1.0) for y in YS for x in XS]
+    count; `ahead` is the inlet's distance ahead of the front face (m), with the inlet block's
+    cells in proportion (100 over the default 6 m)."""
+    xs = [-ahead] + XS[1:]
+    verts = [(x, y, z) for z in (0.0, 1.0) for y in YS for x in xs]
     vid = lambda i, j, k: k * 16 + j * 4 + i
-    nx = [round(n * scale) for n in (100, 130, 110)]
+    n_in = round(100 * (ahead + XS[1]) / (XS[1] - XS[0]))
+    nx = [round(n * scale) for n in (n_in, 130, 110)]
     gx = [1.0 / 10.0, 1.0, 10.0]
     ny = [round(n * scale) for n in (40, 125, 10)]
     gy = [1.0 / 8.0, 1.0, 3.0]
@@ -141,10 +181,19 @@ def block_mesh(scale):
     return body
 
 
-def write_case(case, kind, speed, end_time, scale):
+def ahead_lines(ahead):
+    """(name, distance ahead of the front face) of the sampled lines, every 0.25 m from 0.5 m
+    to 0.5 m short of the inlet."""
+    n = int(round((ahead - 1.0) / 0.25))
+    return [(f"a{i}", 0.5 + 0.25 * i) for i in range(n + 1)]
+
+
+def write_case(case, boom, speed, end_time, scale, ahead):
     os.makedirs(case, exist_ok=True)
-    write(case, "system/blockMeshDict", "dictionary", "blockMeshDict", block_mesh(scale))
-    write(case, "system/topoSetDict", "dictionary", "topoSetDict", topo_set(kind))
+    write(case, "system/blockMeshDict", "dictionary", "blockMeshDict", block_mesh(scale, ahead))
+    lines = "".join(f"            {name} {{ type uniform; axis y; start ({-x} 1.4 0.5); end ({-x} {YS[2]} 0.5); "
+                    f"nPoints 211; }}\n" for name, x in ahead_lines(ahead))
+    write(case, "system/topoSetDict", "dictionary", "topoSetDict", topo_set(boom))
     write(case, "system/controlDict", "dictionary", "controlDict", control_dict(end_time, 2) + f"""functions
 {{
     forces
@@ -155,7 +204,20 @@ def write_case(case, kind, speed, end_time, scale):
         writeInterval 1;
         patches (boom);
         rho rho;
-        CofR ({FLOAT_W / 2} {DEPTH} 0.5);
+        CofR ({boom.float_size / 2} {DEPTH} 0.5);
+    }}
+    ahead
+    {{
+        type sets;
+        libs ("libsampling.so");
+        writeControl adjustableRunTime;
+        writeInterval {AHEAD_EVERY};
+        interpolationScheme cellPoint;
+        setFormat raw;
+        fields (U alpha.water);
+        sets
+        (
+{lines}        );
     }}
 }}
 """)
@@ -173,32 +235,102 @@ def write_case(case, kind, speed, end_time, scale):
                 "decomposePar -force\nmpirun --allow-run-as-root -np 2 interFoam -parallel\n"
                 "reconstructPar -latestTime\n")
     os.chmod(allrun, 0o755)
-    print(f"wrote {case}: boom {kind} (float {FLOAT_W} m, skirt {SKIRT_T} m thick, H1 = {H1[kind]} m, "
-          f"forward reach {forward_reach(kind):.3f} m), "
+    boom.write_type(case)
+    print(f"wrote {case}: boom {boom.kind} (float {boom.float_size} m, skirt {boom.skirt_t} m thick, "
+          f"H1 = {H1[boom.kind]} m, forward reach {boom.forward_reach():.3f} m), "
           f"tow speed {speed} m/s, {end_time} s, mesh scale {scale}")
 
 
 def measure(case, still, average):
-    global FLOAT_W, FLOAT_H, SKIRT_T
-    with open(os.path.join(case, "boom-type")) as f:
-        kind, size, thickness = f.read().split()
-    FLOAT_W = FLOAT_H = float(size)
-    SKIRT_T = float(thickness)
+    boom = Boom.read_type(case)
     fy, t_end = mean_force(case, average)
     fx, _ = mean_force(case, average, column=1)
-    print(f"{case}: boom {kind}, mean over {t_end - average:.1f}-{t_end:.1f} s: drag {fx:.1f} N/m, "
+    print(f"{case}: boom {boom.kind}, mean over {t_end - average:.1f}-{t_end:.1f} s: drag {fx:.1f} N/m, "
           f"vertical force {fy:.1f} N/m")
     if still:
         f0, t0 = mean_force(still, STILL_AVERAGE)
         load = f0 - fy
-        sink = load / (RHO * G * FLOAT_W)
+        sink = load / (RHO * G * boom.float_size)
         wetted = FLOAT_DRAFT + SKIRT_HEIGHT
-        reach = forward_reach(kind)
+        reach = boom.forward_reach()
         estimate = fx * reach / wetted
         print(f"{still}: vertical force at rest {f0:.1f} N/m (mean over {t0 - STILL_AVERAGE:.1f}-{t0:.1f} s)")
         print(f"the tow's vertical load: {load:+.1f} N/m (+ is down), a sinkage of {sink * 1000:+.1f} mm for a free boom "
-              f"(load / (rho g {FLOAT_W} m)); the estimate drag x reach / depth = {fx:.1f} x {reach:.3f} / {wetted:.2f} "
-              f"= {estimate:+.1f} N/m ({estimate / (RHO * G * FLOAT_W) * 1000:+.1f} mm)")
+              f"(load / (rho g {boom.float_size} m)); the estimate drag x reach / depth = {fx:.1f} x {reach:.3f} / "
+              f"{wetted:.2f} = {estimate:+.1f} N/m ({estimate / (RHO * G * boom.float_size) * 1000:+.1f} mm)")
+
+
+def case_speed(case):
+    """The inflow speed U (m/s) of a case written by this script, from its 0.orig/U."""
+    for line in open(os.path.join(case, "0.orig", "U")):
+        if line.strip().startswith("internalField"):
+            return float(line.split("(")[1].split()[0])
+    sys.exit(f"{case}: no internalField in 0.orig/U")
+
+
+def water_ahead(case, t0, t1):
+    """The water's mean x velocity ahead of the boom as a share of the tow speed moving with
+    the boom (1 - u/U in the boom's frame; 0 for water standing still, as boomsph report gives
+    it), in AHEAD_WINDOWS x AHEAD_BANDS, over the samples from t0 to t1 (s): a dict
+    (window, band) -> share, and the number of sample times used."""
+    speed = case_speed(case)
+    base = os.path.join(case, "postProcessing", "ahead")
+    if not os.path.isdir(base):
+        sys.exit(f"{case}: no postProcessing/ahead (a case written before the sampled lines, or not run)")
+    acc = {}
+    used = 0
+    for t in sorted(os.listdir(base), key=float):
+        if not t0 - 1e-9 <= float(t) <= t1 + 1e-9:
+            continue
+        used += 1
+        for name in sorted(f[:-5] for f in os.listdir(os.path.join(base, t)) if f.endswith("_U.xy")):
+            ahead = 0.5 + 0.25 * int(name[1:])
+            u_rows = [list(map(float, line.split())) for line in open(os.path.join(base, t, name + "_U.xy"))]
+            a_rows = [list(map(float, line.split()))
+                      for line in open(os.path.join(base, t, name + "_alpha.water.xy"))]
+            # The local top of the water: the highest crossing of alpha.water = 0.5.
+            top = None
+            for (y0, a0), (y1, a1) in zip(a_rows, a_rows[1:]):
+                if a0 >= 0.5 > a1:
+                    top = y0 + (a0 - 0.5) / (a0 - a1) * (y1 - y0)
+            if top is None:
+                continue
+            for w in AHEAD_WINDOWS:
+                if not w[0] <= ahead <= w[1]:
+                    continue
+                for b in AHEAD_BANDS:
+                    us = [u for y, u, *_ in u_rows if top - b[1] <= y < top - b[0]]
+                    if us:
+                        acc.setdefault((w, b), []).append(sum(us) / len(us))
+    return {k: 1.0 - sum(v) / len(v) / speed for k, v in acc.items()}, used
+
+
+def measure_ahead(case, average, every):
+    """Print the water ahead of the boom over the run's last `average` seconds, as boomsph
+    report's table, and the top band's share in each window over each `every` seconds."""
+    base = os.path.join(case, "postProcessing", "ahead")
+    if not os.path.isdir(base):
+        sys.exit(f"{case}: no postProcessing/ahead (a case written before the sampled lines, or not run)")
+    t_end = max(float(t) for t in os.listdir(base))
+    shares, used = water_ahead(case, t_end - average, t_end)
+    print(f"{case}: the water's mean x velocity ahead of the boom as a share of the tow speed "
+          f"({case_speed(case)} m/s) moving with the boom (0: standing still), {used} sample times "
+          f"from {t_end - average:g} to {t_end:g} s, by distance ahead of the float's front face and "
+          f"depth below the local top of the water")
+    print("| depth | " + " | ".join(f"{a:g}-{b:g} m ahead" for a, b in AHEAD_WINDOWS) + " |")
+    print("| --- |" + " --- |" * len(AHEAD_WINDOWS))
+    for b in AHEAD_BANDS:
+        cells = [f"{100 * shares[(w, b)]:+.0f}%" if (w, b) in shares else "-" for w in AHEAD_WINDOWS]
+        print(f"| {b[0]:g}-{b[1]:g} m | " + " | ".join(cells) + " |")
+    print(f"the top {AHEAD_BANDS[0][1]:g} m over time:")
+    t = 0.0
+    while t < t_end - 1e-9:
+        s, n = water_ahead(case, t + 1e-6, t + every)
+        if n:
+            cells = [f"{100 * s[(w, AHEAD_BANDS[0])]:+.0f}%" if (w, AHEAD_BANDS[0]) in s else "-"
+                     for w in AHEAD_WINDOWS]
+            print(f"  {t:g}-{t + every:g} s: " + ", ".join(f"{a:g}-{b:g} m {c}" for (a, b), c in zip(AHEAD_WINDOWS, cells)))
+        t += every
 
 
 def sph_mean(run, column, t0, t1):
@@ -229,7 +361,7 @@ def measure_sph(run, still, start, end, float_w):
         print(f"{still}: vertical force at rest {f0:.1f} N/m (mean over {t_end - 1.5:.1f}-{t_end:.1f} s)")
         print(f"the tow's vertical load: {load:+.1f} N/m (+ is down), a sinkage of "
               f"{load / (RHO * G * float_w) * 1000:+.1f} mm for a free boom (load / (rho g {float_w} m)); "
-              f"the estimate drag x reach / depth = {fx * forward_reach(kind) / (FLOAT_DRAFT + SKIRT_HEIGHT):+.1f} N/m")
+              f"the estimate drag x reach / depth = {fx * Boom(kind).forward_reach() / (FLOAT_DRAFT + SKIRT_HEIGHT):+.1f} N/m")
 
 
 if __name__ == "__main__":
@@ -239,31 +371,34 @@ if __name__ == "__main__":
     cli.add_argument("--speed", type=float, default=0.5)
     cli.add_argument("--end", type=float, default=15.0)
     cli.add_argument("--scale", type=float, default=1.0, help="cell counts times this (mesh study)")
+    cli.add_argument("--ahead-length", type=float, default=-XS[0],
+                     help="the inlet's distance ahead of the float's front face (m)")
     cli.add_argument("--measure", metavar="CASE")
     cli.add_argument("--still", metavar="CASE")
     cli.add_argument("--average", type=float, default=5.0)
+    cli.add_argument("--ahead", metavar="CASE",
+                     help="the water ahead of the boom in a case run since the sampled lines (postProcessing/ahead)")
+    cli.add_argument("--every", type=float, default=2.0, help="--ahead's time series interval (s)")
     cli.add_argument("--sph", metavar="RUN", help="a boomsph run of the boom case with boom.heave = locked")
     cli.add_argument("--sph-still", metavar="RUN", help="its twin with boom.speed = 0")
     cli.add_argument("--window", type=float, nargs=2, default=(6.0, 10.0), metavar=("FROM", "TO"),
                      help="the boomsph run's averaging window (s)")
-    cli.add_argument("--float-size", type=float, default=FLOAT_W,
+    cli.add_argument("--float-size", type=float, default=FLOAT_SIZE,
                      help="the float's width and height (m; 0.32 is the float of the boom case at dp = 0.04 m; "
                           "its draft stays 0.15 m)")
     cli.add_argument("--skirt-thickness", type=float, default=SKIRT_T,
                      help="the skirt's thickness (m; 0.08 at dp = 0.04 m, where the skirt is two rows of particles)")
     a = cli.parse_args()
-    FLOAT_W = FLOAT_H = a.float_size  # the draft stays 0.15 m, as the boom case keeps it
-    SKIRT_T = a.skirt_thickness
     if a.write:
-        write_case(a.write, a.type, a.speed, a.end, a.scale)
-        with open(os.path.join(a.write, "boom-type"), "w") as f:
-            f.write(f"{a.type} {FLOAT_W} {SKIRT_T}\n")
+        # The float is square (the draft stays 0.15 m, as the boom case keeps it).
+        boom = Boom(a.type, a.float_size, a.skirt_thickness)
+        write_case(a.write, boom, a.speed, a.end, a.scale, a.ahead_length)
     elif a.measure:
-        if not os.path.isfile(os.path.join(a.measure, "boom-type")):
-            sys.exit(f"{a.measure}: not a case written by this script (no boom-type file)")
         measure(a.measure, a.still, a.average)
+    elif a.ahead:
+        measure_ahead(a.ahead, a.average, a.every)
     elif a.sph:
-        measure_sph(a.sph, a.sph_still, a.window[0], a.window[1], FLOAT_W)
+        measure_sph(a.sph, a.sph_still, a.window[0], a.window[1], a.float_size)
     else:
         cli.print_help()
         sys.exit(2)
