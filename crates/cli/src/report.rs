@@ -809,8 +809,9 @@ const AHEAD_BANDS: [(f64, f64); 4] = [(0.0, 0.1), (0.1, 0.2), (0.2, 0.4), (0.4, 
 /// the tow speed (positive: moving with the boom), in [`AHEAD_WINDOWS`] x [`AHEAD_BANDS`], over
 /// the particle files of the run's last encounter period with the waves (2 s in calm water),
 /// each read against the float's front face at its time in oil.csv, beside the decay of
-/// irrotational flow ahead of a body, exp(-pi x / d) in water of depth d. None for a run
-/// without a boom, oil.csv or particle files.
+/// irrotational flow ahead of a body, exp(-pi x / d) in water of depth d; and the top band's
+/// share in each window over the whole tow after its ramp, in intervals of that period (how the
+/// held layer grows). None for a run without a boom, oil.csv or particle files.
 fn water_ahead_section(run: &Path, case: &crate::case::Case) -> Result<Option<String>> {
     let Some(b) = &case.boom else {
         return Ok(None);
@@ -826,20 +827,43 @@ fn water_ahead_section(run: &Path, case: &crate::case::Case) -> Result<Option<St
     let mut acc = boom::metrics::WaterAhead::new(&AHEAD_WINDOWS, &AHEAD_BANDS);
     let mut used = 0usize;
     let mut from = t_end;
-    for (tf, path) in ff.frames.iter().filter(|(tf, _)| *tf > t_end - span + 1e-9) {
+    // The same over the whole tow, in intervals of `span` from t = 0, with every particle
+    // file after the tow's ramp (before it the boom hardly moves the water).
+    let ramp = b.ramp;
+    let mut over_time: Vec<boom::metrics::WaterAhead> = Vec::new();
+    for (tf, path) in &ff.frames {
+        let last_period = *tf > t_end - span + 1e-9;
+        // (k span, (k + 1) span]: a file written a hair after an interval's end is its last.
+        let interval = ((*tf / span - 1e-3).ceil() - 1.0).max(0.0) as usize;
+        let in_tow = *tf > ramp + 1e-9 && b.speed > 0.0;
+        if !last_period && !in_tow {
+            continue;
+        }
         let Some(front) = ff.at(*tf) else {
             continue;
         };
         let f = crate::output::read_vtp(path)?;
-        let water = (0..f.pos.len())
+        let water: Vec<_> = (0..f.pos.len())
             .filter(|&i| f.kind[i] == 0 && Some(f.phase[i]) != oil)
             .map(|i| {
                 let v = |a: [f32; 2]| sph::math::Vector::new(a[0] as f64, a[1] as f64);
                 (v(f.pos[i]), v(f.vel[i]))
-            });
-        boom::metrics::water_ahead(&mut acc, water, front, 0.1);
-        used += 1;
-        from = from.min(*tf);
+            })
+            .collect();
+        if in_tow {
+            if over_time.len() <= interval {
+                over_time.resize(
+                    interval + 1,
+                    boom::metrics::WaterAhead::new(&AHEAD_WINDOWS, &AHEAD_BANDS),
+                );
+            }
+            boom::metrics::water_ahead(&mut over_time[interval], water.iter().copied(), front, 0.1);
+        }
+        if last_period {
+            boom::metrics::water_ahead(&mut acc, water, front, 0.1);
+            used += 1;
+            from = from.min(*tf);
+        }
     }
     if used == 0 {
         return Ok(None);
@@ -872,11 +896,52 @@ fn water_ahead_section(run: &Path, case: &crate::case::Case) -> Result<Option<St
         }
         md.push('\n');
     }
+    let share = |m: Option<f64>| match m {
+        Some(m) if b.speed > 0.0 => {
+            let s = (-100.0 * m / b.speed).round();
+            if s == 0.0 {
+                "0%".to_string()
+            } else {
+                format!("{s:+.0}%")
+            }
+        }
+        _ => "-".to_string(),
+    };
+    let rows: Vec<(usize, &boom::metrics::WaterAhead)> = over_time
+        .iter()
+        .enumerate()
+        .filter(|(_, a)| (0..AHEAD_WINDOWS.len()).any(|w| a.mean(w, 0).is_some()))
+        .collect();
+    if !rows.is_empty() {
+        let _ = write!(
+            md,
+            "\nOver the tow, after its ramp: the top {} m's share in each window, over the particle files of each {span:.2} s:\n\n| time |",
+            AHEAD_BANDS[0].1
+        );
+        for (a, c) in AHEAD_WINDOWS {
+            let _ = write!(md, " {a}-{c} m ahead |");
+        }
+        md.push_str("\n| --- |");
+        md.push_str(&" --- |".repeat(AHEAD_WINDOWS.len()));
+        md.push('\n');
+        for (k, a) in rows {
+            let _ = write!(
+                md,
+                "| {:.1}-{:.1} s |",
+                (k as f64 * span).max(ramp),
+                (k + 1) as f64 * span
+            );
+            for w in 0..AHEAD_WINDOWS.len() {
+                let _ = write!(md, " {} |", share(a.mean(w, 0)));
+            }
+            md.push('\n');
+        }
+    }
     if let Some(d) = depth.filter(|d| *d > 0.0) {
         let decay = |x: f64| 100.0 * (-std::f64::consts::PI * x / d).exp();
         let _ = writeln!(
             md,
-            "\nIn clean water the flow ahead of a towed body is irrotational, and in water {d:.2} m deep its disturbance dies off upstream as exp(-pi x / d) times its size at the face (of the order of the tow speed): that factor is {:.0}% at 2 m and {:.1}% at 4 m ahead. A layer moving with the boom that far ahead is the model's, not the water's (docs/results.md, \"The water ahead of the boom\").",
+            "\nIn clean water the flow ahead of a towed body is irrotational, and in water {d:.2} m deep its disturbance dies off upstream as exp(-pi x / d) times its size at the face (of the order of the tow speed): that factor is {:.0}% at 2 m and {:.1}% at 4 m ahead. A layer moving with the boom that far ahead is the model's, not the water's (docs/results.md, \"The water ahead of the boom\"). Nearer the face the flow itself slows the top of the water: a mesh-based solver (OpenFOAM's laminar volume of fluid, boom C at 0.30 m/s without oil, 30 s) has an eddy within 1.5 m of the float that moves the top 0.1 m with the boom at 40-86%, and 15% or less from 2 m on, so the first window does not tell the model's held layer from the flow's eddy.",
             decay(2.0),
             decay(4.0)
         );

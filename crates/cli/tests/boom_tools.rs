@@ -52,6 +52,9 @@ fn render_and_report_a_boom_run() {
             "run",
             "--set",
             "time.end=0.3",
+            // A short tow ramp, so that the report's water ahead over the tow has a row.
+            "--set",
+            "boom.ramp=0.1",
             // Two gauges for the report: an elevation gauge whose name holds a dot, and a point
             // in the air above the water, which records nothing.
             "--set",
@@ -106,6 +109,13 @@ fn render_and_report_a_boom_run() {
     assert!(md.contains("## Water ahead of the boom"), "{md}");
     assert_eq!(ahead.matches('%').count(), 2, "{ahead}");
     assert!(ahead.ends_with(" - |"), "{ahead}");
+    // Over the tow: one row for the files after the ramp (0.2 and 0.3 s) in the first 2 s.
+    assert!(md.contains("Over the tow, after its ramp"), "{md}");
+    let row = md
+        .lines()
+        .find(|l| l.starts_with("| 0.1-2.0 s |"))
+        .unwrap_or_else(|| panic!("{md}"));
+    assert_eq!(row.matches('%').count(), 2, "{row}");
     for f in [
         "retention_length.png",
         "gap.png",
