@@ -29,6 +29,16 @@ last --average seconds, and the top 0.1 m's share in each window over each --eve
 --ahead-length L puts the inlet L m ahead of the front face instead of 6 (for long tows, so
 that the inlet's fixed inflow does not reach the water ahead of the boom).
 
+--oil heavy|light [--slick-thickness 0.01 --slick-length 2 --slick-gap 0 --surface-cell 0.0025]
+lays the boom case's slick ahead of the float (the paper's oils, Newtonian; surface tensions
+air-water 0.07, air-oil 0.03, oil-water 0.02 N/m, our choice) and writes a three-phase case
+for multiphaseInterFoam, with a band of cells --surface-cell high over y 2.15..2.3 and 1 cm
+wide from the slick's far edge (plus 0.5 m) to the float, and horizontal lines through the
+band's cells sampled every 0.5 s (postProcessing/slick); --slick CASE [--every 2] prints the
+raft's retention length (from the front face to the far edge of the oil contiguous with it,
+columns holding a tenth of the slick's thickness or more, gaps up to 2 cm bridged), its largest
+thickness and the share of the laid oil still ahead of the float.
+
 --measure prints the time means of the boom's drag and vertical force over the last --average
 seconds (default 5), the tow's vertical load against the boom at rest (over its own last 3 s),
 the sinkage that load would give a free boom (the load over rho g times the float's width), and
@@ -69,6 +79,12 @@ YS = [0.0, 1.2, 2.45, 2.6]
 AHEAD_WINDOWS = [(0.5, 1.5), (2.0, 3.0), (4.0, 6.0)]
 AHEAD_BANDS = [(0.0, 0.1), (0.1, 0.2), (0.2, 0.4), (0.4, 0.6)]
 AHEAD_EVERY = 0.5
+# The paper's oils (docs/paper.md, section 3.1: density kg/m3, kinematic viscosity m2/s), as
+# the boom case's heavy-oil and light-oil (Newtonian), and the surface tensions of the
+# three-phase case (N/m; our choice, typical of crude oil: the paper gives none).
+OILS = {"heavy": (950.0, 3.0e-2), "light": (850.0, 3.32e-6)}
+SIGMA_AIR_WATER, SIGMA_AIR_OIL, SIGMA_OIL_WATER = 0.07, 0.03, 0.02
+SLICK_EVERY = 0.5
 
 
 class Boom(NamedTuple):
@@ -138,23 +154,44 @@ def topo_set(boom):
     return "actions\n(\n" + "\n".join(acts) + "\n);\n"
 
 
-def block_mesh(scale, ahead=-XS[0]):
-    """Nine blocks, graded: 1 cm cells over x -0.6..0.7 and y 1.2..2.45 (the boom and the
-    surface), coarser toward the inlet, the outlet and the bed; `scale` multiplies every
-    count; `ahead` is the inlet's distance ahead of the front face (m), with the inlet block's
-    cells in proportion (100 over the default 6 m)."""
-    xs = [-ahead] + XS[1:]
-    verts = [(x, y, z) for z in (0.0, 1.0) for y in YS for x in xs]
-    vid = lambda i, j, k: k * 16 + j * 4 + i
-    n_in = round(100 * (ahead + XS[1]) / (XS[1] - XS[0]))
-    nx = [round(n * scale) for n in (n_in, 130, 110)]
-    gx = [1.0 / 10.0, 1.0, 10.0]
-    ny = [round(n * scale) for n in (40, 125, 10)]
-    gy = [1.0 / 8.0, 1.0, 3.0]
+def mesh_blocks(ahead, slick=None):
+    """The mesh's blocks along x and y: lists of (start, end, cells, grading). 1 cm cells over
+    x -0.6..0.7 and y 1.2..2.45 (the boom and the surface), coarser toward the inlet (`ahead`
+    m ahead of the front face, its block's cells in proportion: 100 over the default 6 m), the
+    outlet and the bed. With a slick (a (reach ahead of the face, cell height) pair, m) the
+    surface's band y 2.15..2.3 has cells of that height and x from the reach to -0.6 1 cm cells,
+    so that a slick of a centimetre is several cells thick."""
+    if slick is None:
+        n_in = round(100 * (ahead + XS[1]) / (XS[1] - XS[0]))
+        xb = [(-ahead, XS[1], n_in, 1.0 / 10.0), (XS[1], XS[2], 130, 1.0), (XS[2], XS[3], 110, 10.0)]
+        yb = [(YS[0], YS[1], 40, 1.0 / 8.0), (YS[1], YS[2], 125, 1.0), (YS[2], YS[3], 10, 3.0)]
+        return xb, yb
+    reach, cell = slick
+    n_in = round(100 * (ahead - reach) / (XS[1] - XS[0]))
+    xb = [(-ahead, -reach, max(n_in, 10), 1.0 / 10.0), (-reach, XS[1], round((reach + XS[1]) / 0.01), 1.0),
+          (XS[1], XS[2], 130, 1.0), (XS[2], XS[3], 110, 10.0)]
+    yb = [(YS[0], YS[1], 40, 1.0 / 8.0), (YS[1], 2.15, 95, 1.0), (2.15, 2.3, round(0.15 / cell), 1.0),
+          (2.3, YS[2], 15, 1.0), (YS[2], YS[3], 10, 3.0)]
+    return xb, yb
+
+
+def block_mesh(scale, ahead=-XS[0], slick=None):
+    """blockMeshDict for the blocks of mesh_blocks, graded; `scale` multiplies every count."""
+    xb, yb = mesh_blocks(ahead, slick)
+    xs = [b[0] for b in xb] + [xb[-1][1]]
+    ys = [b[0] for b in yb] + [yb[-1][1]]
+    nxv, nyv = len(xs), len(ys)
+    verts = [(x, y, z) for z in (0.0, 1.0) for y in ys for x in xs]
+    layer = nxv * nyv
+    vid = lambda i, j, k: k * layer + j * nxv + i
+    nx = [round(b[2] * scale) for b in xb]
+    gx = [b[3] for b in xb]
+    ny = [round(b[2] * scale) for b in yb]
+    gy = [b[3] for b in yb]
     blocks = []
     front_back = []
-    for j in range(3):
-        for i in range(3):
+    for j in range(len(yb)):
+        for i in range(len(xb)):
             v = [vid(i, j, 0), vid(i + 1, j, 0), vid(i + 1, j + 1, 0), vid(i, j + 1, 0),
                  vid(i, j, 1), vid(i + 1, j, 1), vid(i + 1, j + 1, 1), vid(i, j + 1, 1)]
             blocks.append(f"    hex ({' '.join(map(str, v))}) ({nx[i]} {ny[j]} 1) "
@@ -163,18 +200,19 @@ def block_mesh(scale, ahead=-XS[0]):
             front_back.append(f"({vid(i, j, 1)} {vid(i + 1, j, 1)} {vid(i + 1, j + 1, 1)} {vid(i, j + 1, 1)})")
 
     def quad(a, b):
-        return f"({a} {b} {b + 16} {a + 16})"
+        return f"({a} {b} {b + layer} {a + layer})"
 
     def patch(name, kind, faces):
         return f"    {name}\n    {{\n        type {kind};\n        faces\n        (\n" + \
                "".join(f"            {f}\n" for f in faces) + "        );\n    }\n"
 
+    top, right = len(yb), len(xb)
     body = "convertToMeters 1;\n\nvertices\n(\n" + "".join(f"    ({x} {y} {z})\n" for x, y, z in verts) + ");\n\n"
     body += "blocks\n(\n" + "\n".join(blocks) + "\n);\n\nedges ();\n\nboundary\n(\n"
-    body += patch("inlet", "patch", [quad(vid(0, j + 1, 0), vid(0, j, 0)) for j in range(3)])
-    body += patch("outlet", "patch", [quad(vid(3, j, 0), vid(3, j + 1, 0)) for j in range(3)])
-    body += patch("bottom", "wall", [quad(vid(i, 0, 0), vid(i + 1, 0, 0)) for i in range(3)])
-    body += patch("atmosphere", "patch", [quad(vid(i + 1, 3, 0), vid(i, 3, 0)) for i in range(3)])
+    body += patch("inlet", "patch", [quad(vid(0, j + 1, 0), vid(0, j, 0)) for j in range(top)])
+    body += patch("outlet", "patch", [quad(vid(right, j, 0), vid(right, j + 1, 0)) for j in range(top)])
+    body += patch("bottom", "wall", [quad(vid(i, 0, 0), vid(i + 1, 0, 0)) for i in range(right)])
+    body += patch("atmosphere", "patch", [quad(vid(i + 1, top, 0), vid(i, top, 0)) for i in range(right)])
     body += patch("boom", "wall", [])  # filled by subsetMesh with the faces the boom's cells leave
     body += patch("frontAndBack", "empty", front_back)
     body += ");\n"
@@ -188,11 +226,130 @@ def ahead_lines(ahead):
     return [(f"a{i}", 0.5 + 0.25 * i) for i in range(n + 1)]
 
 
-def write_case(case, boom, speed, end_time, scale, ahead):
+class SlickSpec(NamedTuple):
+    """A slick of `oil` (a key of OILS) `thickness` m thick and `length` m long, its rear edge
+    `gap` m ahead of the float's front face, floating at rest in hydrostatic balance; the
+    surface's band of the mesh has cells `cell` m high."""
+    oil: str
+    thickness: float = 0.01
+    length: float = 2.0
+    gap: float = 0.0
+    cell: float = 0.0025
+
+    def reach(self):
+        """How far ahead of the front face the fine surface band and the sampled slick lines
+        reach (m): the slick's far edge and half a metre more."""
+        return self.gap + self.length + 0.5
+
+    def rows(self):
+        """(name, height) of the horizontal lines through the band's cell centres."""
+        n = round(0.15 / self.cell)
+        return [(f"s{k}", 2.15 + (k + 0.5) * self.cell) for k in range(n)]
+
+
+def write_slick(case, slick, speed):
+    """The three-phase parts of a case with a slick (multiphaseInterFoam): water, oil and air,
+    their volume fractions, the solver's settings, and the slick in setFieldsDict."""
+    rho_o, nu_o = OILS[slick.oil]
+    write(case, "constant/transportProperties", "dictionary", "transportProperties", f"""
+phases
+(
+    water {{ transportModel Newtonian; nu 1e-06; rho 1000; }}
+    oil {{ transportModel Newtonian; nu {nu_o}; rho {rho_o}; }}
+    air {{ transportModel Newtonian; nu 1.48e-05; rho 1; }}
+);
+sigmas
+(
+    (air water) {SIGMA_AIR_WATER}
+    (air oil) {SIGMA_AIR_OIL}
+    (water oil) {SIGMA_OIL_WATER}
+);
+""")
+    fvsol = os.path.join(case, "system", "fvSolution")
+    text = open(fvsol).read()
+    old = text[text.index('    "alpha.water.*"'):text.index('    "pcorr.*"')]
+    with open(fvsol, "w") as f:
+        f.write(text.replace(old, '    "alpha.*" { nAlphaSubCycles 4; cAlpha 1; }\n'))
+    # The oil floats in hydrostatic balance: the part of its thickness rho_o / rho_w under the
+    # still level.
+    below = slick.thickness * rho_o / RHO
+    x0, x1 = -(slick.gap + slick.length), -slick.gap
+    write(case, "system/setFieldsDict", "dictionary", "setFieldsDict", f"""
+defaultFieldValues (volScalarFieldValue alpha.water 0 volScalarFieldValue alpha.oil 0 volScalarFieldValue alpha.air 1);
+regions
+(
+    boxToCell {{ box (-99 -99 -99) (99 {DEPTH} 99);
+        fieldValues (volScalarFieldValue alpha.water 1 volScalarFieldValue alpha.air 0); }}
+    boxToFace {{ box (-99 -99 -99) (99 {DEPTH} 99);
+        fieldValues (volScalarFieldValue alpha.water 1 volScalarFieldValue alpha.air 0); }}
+    boxToCell {{ box ({x0} {DEPTH - below} -99) ({x1} {DEPTH - below + slick.thickness} 99);
+        fieldValues (volScalarFieldValue alpha.oil 1 volScalarFieldValue alpha.water 0 volScalarFieldValue alpha.air 0); }}
+);
+""")
+    for name, inlet, atmosphere, outlet in (
+            ("oil", "fixedValue; value uniform 0", "inletOutlet; inletValue uniform 0; value uniform 0",
+             "inletOutlet; inletValue uniform 0; value uniform 0"),
+            ("air", "fixedValue; value uniform 1", "inletOutlet; inletValue uniform 1; value uniform 1",
+             "zeroGradient")):
+        write(case, f"0.orig/alpha.{name}", "volScalarField", f"alpha.{name}", f"""
+dimensions [0 0 0 0 0 0 0];
+internalField uniform 0;
+boundaryField
+{{
+    inlet {{ type {inlet}; }}
+    outlet {{ type {outlet}; }}
+    bottom {{ type zeroGradient; }}
+    atmosphere {{ type {atmosphere}; }}
+    boom {{ type zeroGradient; }}
+    frontAndBack {{ type empty; }}
+}}
+""")
+    write(case, "0.orig/alphas", "volScalarField", "alphas", """
+dimensions [0 0 0 0 0 0 0];
+internalField uniform 0;
+boundaryField
+{
+    inlet { type zeroGradient; }
+    outlet { type zeroGradient; }
+    bottom { type zeroGradient; }
+    atmosphere { type zeroGradient; }
+    boom { type zeroGradient; }
+    frontAndBack { type empty; }
+}
+""")
+    with open(os.path.join(case, "slick"), "w") as f:
+        f.write(f"{slick.oil} {slick.thickness} {slick.length} {slick.gap} {slick.cell}\n")
+
+
+def read_slick(case):
+    path = os.path.join(case, "slick")
+    if not os.path.isfile(path):
+        sys.exit(f"{case}: not a case with a slick written by this script (no slick file)")
+    oil, *rest = open(path).read().split()
+    return SlickSpec(oil, *map(float, rest))
+
+
+def write_case(case, boom, speed, end_time, scale, ahead, slick=None):
     os.makedirs(case, exist_ok=True)
-    write(case, "system/blockMeshDict", "dictionary", "blockMeshDict", block_mesh(scale, ahead))
+    band = None if slick is None else (slick.reach(), slick.cell)
+    write(case, "system/blockMeshDict", "dictionary", "blockMeshDict", block_mesh(scale, ahead, band))
     lines = "".join(f"            {name} {{ type uniform; axis y; start ({-x} 1.4 0.5); end ({-x} {YS[2]} 0.5); "
                     f"nPoints 211; }}\n" for name, x in ahead_lines(ahead))
+    slick_lines = "" if slick is None else f"""
+    slick
+    {{
+        type sets;
+        libs ("libsampling.so");
+        writeControl adjustableRunTime;
+        writeInterval {SLICK_EVERY};
+        interpolationScheme cell;
+        setFormat raw;
+        fields (alpha.oil);
+        sets
+        (
+""" + "".join(f"            {name} {{ type uniform; axis x; start ({-slick.reach()} {y:.6f} 0.5); end (-0.005 {y:.6f} 0.5); "
+              f"nPoints {round((slick.reach() - 0.005) / 0.01) + 1}; }}\n" for name, y in slick.rows()) + """        );
+    }"""
     write(case, "system/topoSetDict", "dictionary", "topoSetDict", topo_set(boom))
     write(case, "system/controlDict", "dictionary", "controlDict", control_dict(end_time, 2) + f"""functions
 {{
@@ -218,7 +375,7 @@ def write_case(case, boom, speed, end_time, scale, ahead):
         sets
         (
 {lines}        );
-    }}
+    }}{slick_lines}
 }}
 """)
     write_numerics(case)
@@ -227,12 +384,16 @@ def write_case(case, boom, speed, end_time, scale, ahead):
           "simulationType laminar;\n")
     # The fields go to 0.orig; Allrun copies them to 0 once the boom's cells are out of the mesh.
     write_fields(case, speed, "boom", "0.orig")
+    solver = "interFoam"
+    if slick is not None:
+        write_slick(case, slick, speed)
+        solver = "multiphaseInterFoam"
     allrun = os.path.join(case, "Allrun")
     with open(allrun, "w") as f:
         f.write("#!/bin/sh\nset -e\ncd \"$(dirname \"$0\")\"\n"
                 "blockMesh\ntopoSet\nsubsetMesh -overwrite fluid -patch boom\n"
                 "rm -rf 0 && cp -r 0.orig 0\nsetFields\ncheckMesh\n"
-                "decomposePar -force\nmpirun --allow-run-as-root -np 2 interFoam -parallel\n"
+                f"decomposePar -force\nmpirun --allow-run-as-root -np 2 {solver} -parallel\n"
                 "reconstructPar -latestTime\n")
     os.chmod(allrun, 0o755)
     boom.write_type(case)
@@ -333,6 +494,67 @@ def measure_ahead(case, average, every):
         t += every
 
 
+def slick_profiles(case):
+    """{time: [(distance ahead of the front face, oil thickness)]} from the sampled slick lines:
+    the thickness the column of band cells holds, sum of alpha.oil times the cell height (m)."""
+    spec = read_slick(case)
+    base = os.path.join(case, "postProcessing", "slick")
+    if not os.path.isdir(base):
+        sys.exit(f"{case}: no postProcessing/slick (not run yet)")
+    out = {}
+    for t in sorted(os.listdir(base), key=float):
+        cols = {}
+        for name, _ in spec.rows():
+            path = os.path.join(base, t, f"{name}_alpha.oil.xy")
+            if not os.path.exists(path):
+                continue
+            for line in open(path):
+                x, a = map(float, line.split()[:2])
+                key = round(-x, 4)
+                cols[key] = cols.get(key, 0.0) + max(a, 0.0) * spec.cell
+        out[float(t)] = sorted(cols.items())
+    return out
+
+
+def retention(profile, floor):
+    """The retention length (m) of a thickness profile (distance ahead, thickness; nearest the
+    face first): from the face to the far edge of the oil contiguous with it, the columns
+    holding at least `floor` m, gaps of up to 2 cm bridged; and the largest thickness and its
+    distance ahead."""
+    edge = 0.0
+    last = None
+    for d, h in profile:
+        if h >= floor:
+            if last is not None and d - last > 0.02 + 1e-9:
+                break
+            if last is None and d > 0.05:
+                break  # nothing against the face
+            edge, last = d, d
+    thick = max(profile, key=lambda p: p[1]) if profile else (0.0, 0.0)
+    return edge, thick
+
+
+def measure_slick(case, every):
+    """Print the slick's retention length, largest thickness and the oil still ahead of the
+    boom (a share of the slick as laid) at each sampled time, every `every` seconds."""
+    spec = read_slick(case)
+    laid = spec.thickness * spec.length
+    floor = 0.1 * spec.thickness
+    print(f"{case}: {spec.oil} oil, {spec.thickness} m x {spec.length} m laid {spec.gap} m ahead of the float; "
+          f"retention length from the front face to the far edge of the oil contiguous with it "
+          f"(columns of at least {floor * 1000:.1f} mm)")
+    print("| time (s) | retention length (m) | largest thickness (m) | at (m ahead) | oil ahead of the float |")
+    print("| --- | --- | --- | --- | --- |")
+    next_t = 0.0
+    for t, prof in slick_profiles(case).items():
+        if t + 1e-9 < next_t:
+            continue
+        next_t = t + every
+        edge, (at, h) = retention(prof, floor)
+        vol = sum(hh for _, hh in prof) * 0.01
+        print(f"| {t:g} | {edge:.3f} | {h:.4f} | {at:.2f} | {100 * vol / laid:.0f}% |")
+
+
 def sph_mean(run, column, t0, t1):
     """Time mean of a column of a boomsph run's bodies.csv over t0..t1 (s)."""
     path = os.path.join(run, "bodies.csv")
@@ -373,6 +595,14 @@ if __name__ == "__main__":
     cli.add_argument("--scale", type=float, default=1.0, help="cell counts times this (mesh study)")
     cli.add_argument("--ahead-length", type=float, default=-XS[0],
                      help="the inlet's distance ahead of the float's front face (m)")
+    cli.add_argument("--oil", choices=sorted(OILS),
+                     help="a slick of this oil ahead of the boom: water, oil and air (multiphaseInterFoam)")
+    cli.add_argument("--slick-thickness", type=float, default=0.01, help="m")
+    cli.add_argument("--slick-length", type=float, default=2.0, help="m")
+    cli.add_argument("--slick-gap", type=float, default=0.0, help="from the float's front face to the slick (m)")
+    cli.add_argument("--surface-cell", type=float, default=0.0025,
+                     help="the cells' height in the surface band with a slick (m)")
+    cli.add_argument("--slick", metavar="CASE", help="the slick's retention length over time in a case with --oil")
     cli.add_argument("--measure", metavar="CASE")
     cli.add_argument("--still", metavar="CASE")
     cli.add_argument("--average", type=float, default=5.0)
@@ -392,9 +622,14 @@ if __name__ == "__main__":
     if a.write:
         # The float is square (the draft stays 0.15 m, as the boom case keeps it).
         boom = Boom(a.type, a.float_size, a.skirt_thickness)
-        write_case(a.write, boom, a.speed, a.end, a.scale, a.ahead_length)
+        slick = None
+        if a.oil:
+            slick = SlickSpec(a.oil, a.slick_thickness, a.slick_length, a.slick_gap, a.surface_cell)
+        write_case(a.write, boom, a.speed, a.end, a.scale, a.ahead_length, slick)
     elif a.measure:
         measure(a.measure, a.still, a.average)
+    elif a.slick:
+        measure_slick(a.slick, a.every)
     elif a.ahead:
         measure_ahead(a.ahead, a.average, a.every)
     elif a.sph:
