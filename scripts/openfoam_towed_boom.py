@@ -32,7 +32,8 @@ that the inlet's fixed inflow does not reach the water ahead of the boom).
 --oil heavy|light [--slick-thickness 0.01 --slick-length 2 --slick-gap 0 --surface-cell 0.0025]
 lays the boom case's slick ahead of the float (the paper's oils, Newtonian; surface tensions
 air-water 0.07, air-oil 0.03, oil-water 0.02 N/m, our choice) and writes a three-phase case
-for multiphaseInterFoam, with a band of cells --surface-cell high over y 2.15..2.3 and 1 cm
+for multiphaseInterFoam, with a band of cells --surface-cell high from four slick thicknesses (at least 0.1 m) under
+the still level to 0.05 m over it, 1 cm
 wide from the slick's far edge (plus 0.5 m) to the float, and horizontal lines through the
 band's cells sampled every 0.5 s (postProcessing/slick); --slick CASE [--every 2] prints the
 raft's retention length (from the front face to the far edge of the oil contiguous with it,
@@ -158,20 +159,20 @@ def mesh_blocks(ahead, slick=None):
     """The mesh's blocks along x and y: lists of (start, end, cells, grading). 1 cm cells over
     x -0.6..0.7 and y 1.2..2.45 (the boom and the surface), coarser toward the inlet (`ahead`
     m ahead of the front face, its block's cells in proportion: 100 over the default 6 m), the
-    outlet and the bed. With a slick (a (reach ahead of the face, cell height) pair, m) the
-    surface's band y 2.15..2.3 has cells of that height and x from the reach to -0.6 1 cm cells,
-    so that a slick of a centimetre is several cells thick."""
+    outlet and the bed. With a slick (its SlickSpec) the surface's band (SlickSpec.band) has
+    cells SlickSpec.cell high and x from SlickSpec.reach to -0.6 1 cm cells, so that a slick of a
+    centimetre is several cells thick."""
     if slick is None:
         n_in = round(100 * (ahead + XS[1]) / (XS[1] - XS[0]))
         xb = [(-ahead, XS[1], n_in, 1.0 / 10.0), (XS[1], XS[2], 130, 1.0), (XS[2], XS[3], 110, 10.0)]
         yb = [(YS[0], YS[1], 40, 1.0 / 8.0), (YS[1], YS[2], 125, 1.0), (YS[2], YS[3], 10, 3.0)]
         return xb, yb
-    reach, cell = slick
+    reach, (lo, hi) = slick.reach(), slick.band()
     n_in = round(100 * (ahead - reach) / (XS[1] - XS[0]))
     xb = [(-ahead, -reach, max(n_in, 10), 1.0 / 10.0), (-reach, XS[1], round((reach + XS[1]) / 0.01), 1.0),
           (XS[1], XS[2], 130, 1.0), (XS[2], XS[3], 110, 10.0)]
-    yb = [(YS[0], YS[1], 40, 1.0 / 8.0), (YS[1], 2.15, 95, 1.0), (2.15, 2.3, round(0.15 / cell), 1.0),
-          (2.3, YS[2], 15, 1.0), (YS[2], YS[3], 10, 3.0)]
+    yb = [(YS[0], YS[1], 40, 1.0 / 8.0), (YS[1], lo, round((lo - YS[1]) / 0.01), 1.0),
+          (lo, hi, len(slick.rows()), 1.0), (hi, YS[2], round((YS[2] - hi) / 0.01), 1.0), (YS[2], YS[3], 10, 3.0)]
     return xb, yb
 
 
@@ -241,10 +242,16 @@ class SlickSpec(NamedTuple):
         reach (m): the slick's far edge and half a metre more."""
         return self.gap + self.length + 0.5
 
+    def band(self):
+        """The fine surface band's bottom and top (m): from four thicknesses (at least 0.1 m)
+        under the still level to 0.05 m over it, room for the raft's head."""
+        return round(DEPTH - max(0.1, 4 * self.thickness), 6), DEPTH + 0.05
+
     def rows(self):
         """(name, height) of the horizontal lines through the band's cell centres."""
-        n = round(0.15 / self.cell)
-        return [(f"s{k}", 2.15 + (k + 0.5) * self.cell) for k in range(n)]
+        lo, hi = self.band()
+        n = round((hi - lo) / self.cell)
+        return [(f"s{k}", lo + (k + 0.5) * (hi - lo) / n) for k in range(n)]
 
 
 def write_slick(case, slick, speed):
@@ -331,8 +338,7 @@ def read_slick(case):
 
 def write_case(case, boom, speed, end_time, scale, ahead, slick=None):
     os.makedirs(case, exist_ok=True)
-    band = None if slick is None else (slick.reach(), slick.cell)
-    write(case, "system/blockMeshDict", "dictionary", "blockMeshDict", block_mesh(scale, ahead, band))
+    write(case, "system/blockMeshDict", "dictionary", "blockMeshDict", block_mesh(scale, ahead, slick))
     lines = "".join(f"            {name} {{ type uniform; axis y; start ({-x} 1.4 0.5); end ({-x} {YS[2]} 0.5); "
                     f"nPoints 211; }}\n" for name, x in ahead_lines(ahead))
     slick_lines = "" if slick is None else f"""
@@ -511,7 +517,7 @@ def slick_profiles(case):
             for line in open(path):
                 x, a = map(float, line.split()[:2])
                 key = round(-x, 4)
-                cols[key] = cols.get(key, 0.0) + max(a, 0.0) * spec.cell
+                cols[key] = cols.get(key, 0.0) + max(a, 0.0) * (spec.band()[1] - spec.band()[0]) / len(spec.rows())
         out[float(t)] = sorted(cols.items())
     return out
 
