@@ -879,23 +879,8 @@ fn water_ahead_section(run: &Path, case: &crate::case::Case) -> Result<Option<St
     md.push_str("\n| --- |");
     md.push_str(&" --- |".repeat(AHEAD_WINDOWS.len()));
     md.push('\n');
-    for (j, (u, l)) in AHEAD_BANDS.iter().enumerate() {
-        let _ = write!(md, "| {u}-{l} m |");
-        for w in 0..AHEAD_WINDOWS.len() {
-            match acc.mean(w, j) {
-                Some(m) if b.speed > 0.0 => {
-                    let share = (-100.0 * m / b.speed).round();
-                    if share == 0.0 {
-                        md.push_str(" 0% |");
-                    } else {
-                        let _ = write!(md, " {share:+.0}% |");
-                    }
-                }
-                _ => md.push_str(" - |"),
-            }
-        }
-        md.push('\n');
-    }
+    // A mean x velocity as the share of the tow speed moving with the boom (the boom is
+    // towed toward -x), "-" where no water fell in the cell.
     let share = |m: Option<f64>| match m {
         Some(m) if b.speed > 0.0 => {
             let s = (-100.0 * m / b.speed).round();
@@ -907,6 +892,13 @@ fn water_ahead_section(run: &Path, case: &crate::case::Case) -> Result<Option<St
         }
         _ => "-".to_string(),
     };
+    for (j, (u, l)) in AHEAD_BANDS.iter().enumerate() {
+        let _ = write!(md, "| {u}-{l} m |");
+        for w in 0..AHEAD_WINDOWS.len() {
+            let _ = write!(md, " {} |", share(acc.mean(w, j)));
+        }
+        md.push('\n');
+    }
     let rows: Vec<(usize, &boom::metrics::WaterAhead)> = over_time
         .iter()
         .enumerate()
