@@ -32,9 +32,9 @@ that the inlet's fixed inflow does not reach the water ahead of the boom).
 --oil heavy|light [--slick-thickness 0.01 --slick-length 2 --slick-gap 0 --surface-cell 0.0025]
 lays the boom case's slick ahead of the float (the paper's oils, Newtonian; surface tensions
 air-water 0.07, air-oil 0.03, oil-water 0.02 N/m, our choice) and writes a three-phase case
-for multiphaseInterFoam, with a band of cells --surface-cell high from four slick thicknesses (at least 0.1 m) under
-the still level to 0.05 m over it, 1 cm
-wide from the slick's far edge (plus 0.5 m) to the float, and horizontal lines through the
+for multiphaseInterFoam, with a band of cells --surface-cell high from four slick thicknesses
+(at least 0.1 m) under the still level to 0.05 m over it, 1 cm wide from the slick's far edge
+(plus 0.5 m) to the float, and horizontal lines through the
 band's cells sampled every 0.5 s (postProcessing/slick); --slick CASE [--every 2] prints the
 raft's retention length (from the front face to the far edge of the oil contiguous with it,
 columns holding a tenth of the slick's thickness or more, gaps up to 2 cm bridged), its largest
@@ -61,8 +61,8 @@ import sys
 import tomllib
 from typing import NamedTuple
 
-from openfoam_towed_box import (control_dict, mean_force, write, write_fields, write_numerics,
-                               write_set_fields)
+from openfoam_towed_box import (INTERFOAM_ALPHA_SOLVER, control_dict, mean_force, write, write_fields,
+                               write_numerics, write_set_fields)
 
 RHO, G = 1000.0, 9.81
 DEPTH = 2.25
@@ -86,6 +86,8 @@ AHEAD_EVERY = 0.5
 OILS = {"heavy": (950.0, 3.0e-2), "light": (850.0, 3.32e-6)}
 SIGMA_AIR_WATER, SIGMA_AIR_OIL, SIGMA_OIL_WATER = 0.07, 0.03, 0.02
 SLICK_EVERY = 0.5
+# fvSolution's entry for multiphaseInterFoam's volume fractions.
+MULTIPHASE_ALPHA_SOLVER = '    "alpha.*" { nAlphaSubCycles 4; cAlpha 1; }\n'
 
 
 class Boom(NamedTuple):
@@ -247,6 +249,11 @@ class SlickSpec(NamedTuple):
         under the still level to 0.05 m over it, room for the raft's head."""
         return round(DEPTH - max(0.1, 4 * self.thickness), 6), DEPTH + 0.05
 
+    def cell_height(self):
+        """The band's cells' height (m): `cell`, rounded so that a whole number fill the band."""
+        lo, hi = self.band()
+        return (hi - lo) / round((hi - lo) / self.cell)
+
     def rows(self):
         """(name, height) of the horizontal lines through the band's cell centres."""
         lo, hi = self.band()
@@ -254,9 +261,9 @@ class SlickSpec(NamedTuple):
         return [(f"s{k}", lo + (k + 0.5) * (hi - lo) / n) for k in range(n)]
 
 
-def write_slick(case, slick, speed):
+def write_slick(case, slick):
     """The three-phase parts of a case with a slick (multiphaseInterFoam): water, oil and air,
-    their volume fractions, the solver's settings, and the slick in setFieldsDict."""
+    the oil's and the air's volume fractions, and the slick in setFieldsDict."""
     rho_o, nu_o = OILS[slick.oil]
     write(case, "constant/transportProperties", "dictionary", "transportProperties", f"""
 phases
@@ -272,11 +279,6 @@ sigmas
     (water oil) {SIGMA_OIL_WATER}
 );
 """)
-    fvsol = os.path.join(case, "system", "fvSolution")
-    text = open(fvsol).read()
-    old = text[text.index('    "alpha.water.*"'):text.index('    "pcorr.*"')]
-    with open(fvsol, "w") as f:
-        f.write(text.replace(old, '    "alpha.*" { nAlphaSubCycles 4; cAlpha 1; }\n'))
     # The oil floats in hydrostatic balance: the part of its thickness rho_o / rho_w under the
     # still level.
     below = slick.thickness * rho_o / RHO
@@ -338,6 +340,7 @@ def read_slick(case):
 
 def write_case(case, boom, speed, end_time, scale, ahead, slick=None):
     os.makedirs(case, exist_ok=True)
+    solver = "interFoam" if slick is None else "multiphaseInterFoam"
     write(case, "system/blockMeshDict", "dictionary", "blockMeshDict", block_mesh(scale, ahead, slick))
     lines = "".join(f"            {name} {{ type uniform; axis y; start ({-x} 1.4 0.5); end ({-x} {YS[2]} 0.5); "
                     f"nPoints 211; }}\n" for name, x in ahead_lines(ahead))
@@ -357,7 +360,7 @@ def write_case(case, boom, speed, end_time, scale, ahead, slick=None):
               f"nPoints {round((slick.reach() - 0.005) / 0.01) + 1}; }}\n" for name, y in slick.rows()) + """        );
     }"""
     write(case, "system/topoSetDict", "dictionary", "topoSetDict", topo_set(boom))
-    write(case, "system/controlDict", "dictionary", "controlDict", control_dict(end_time, 2) + f"""functions
+    write(case, "system/controlDict", "dictionary", "controlDict", control_dict(end_time, 2, solver) + f"""functions
 {{
     forces
     {{
@@ -384,16 +387,14 @@ def write_case(case, boom, speed, end_time, scale, ahead, slick=None):
     }}{slick_lines}
 }}
 """)
-    write_numerics(case)
+    write_numerics(case, INTERFOAM_ALPHA_SOLVER if slick is None else MULTIPHASE_ALPHA_SOLVER)
     write_set_fields(case, DEPTH)
     write(case, "constant/turbulenceProperties", "dictionary", "turbulenceProperties",
           "simulationType laminar;\n")
     # The fields go to 0.orig; Allrun copies them to 0 once the boom's cells are out of the mesh.
     write_fields(case, speed, "boom", "0.orig")
-    solver = "interFoam"
     if slick is not None:
-        write_slick(case, slick, speed)
-        solver = "multiphaseInterFoam"
+        write_slick(case, slick)
     allrun = os.path.join(case, "Allrun")
     with open(allrun, "w") as f:
         f.write("#!/bin/sh\nset -e\ncd \"$(dirname \"$0\")\"\n"
@@ -507,6 +508,7 @@ def slick_profiles(case):
     base = os.path.join(case, "postProcessing", "slick")
     if not os.path.isdir(base):
         sys.exit(f"{case}: no postProcessing/slick (not run yet)")
+    dz = spec.cell_height()
     out = {}
     for t in sorted(os.listdir(base), key=float):
         cols = {}
@@ -517,7 +519,7 @@ def slick_profiles(case):
             for line in open(path):
                 x, a = map(float, line.split()[:2])
                 key = round(-x, 4)
-                cols[key] = cols.get(key, 0.0) + max(a, 0.0) * (spec.band()[1] - spec.band()[0]) / len(spec.rows())
+                cols[key] = cols.get(key, 0.0) + max(a, 0.0) * dz
         out[float(t)] = sorted(cols.items())
     return out
 
@@ -557,7 +559,8 @@ def measure_slick(case, every):
             continue
         next_t = t + every
         edge, (at, h) = retention(prof, floor)
-        vol = sum(hh for _, hh in prof) * 0.01
+        dx = (prof[-1][0] - prof[0][0]) / (len(prof) - 1)  # the sampled columns' spacing, about 1 cm
+        vol = sum(hh for _, hh in prof) * dx
         print(f"| {t:g} | {edge:.3f} | {h:.4f} | {at:.2f} | {100 * vol / laid:.0f}% |")
 
 

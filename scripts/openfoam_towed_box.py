@@ -149,11 +149,11 @@ boundaryField
 """)
 
 
-def control_dict(end_time, write_interval):
-    """controlDict's settings for interFoam with an adjustable step (Courant 0.5), up to the
-    function objects, which each case adds after it."""
+def control_dict(end_time, write_interval, application="interFoam"):
+    """controlDict's settings for interFoam (or another VOF solver, `application`) with an
+    adjustable step (Courant 0.5), up to the function objects, which each case adds after it."""
     return f"""
-application interFoam;
+application {application};
 startFrom startTime;
 startTime 0;
 stopAt endTime;
@@ -187,9 +187,19 @@ regions
 """)
 
 
-def write_numerics(case):
+# fvSolution's entry for interFoam's volume fraction (MULES, two corrections).
+INTERFOAM_ALPHA_SOLVER = """    "alpha.water.*"
+    {
+        nAlphaCorr 2; nAlphaSubCycles 1; cAlpha 1; MULESCorr yes; nLimiterIter 5;
+        solver smoothSolver; smoother symGaussSeidel; tolerance 1e-8; relTol 0;
+    }
+"""
+
+
+def write_numerics(case, alpha_solver=INTERFOAM_ALPHA_SOLVER):
     """The parts of an interFoam case that every reference here shares: the decomposition for
-    two cores, the schemes and solvers, gravity, and water and air."""
+    two cores, the schemes and solvers (the volume fraction's entry `alpha_solver`, for another
+    VOF solver), gravity, and water and air."""
     # For a run on two cores: decomposePar, then mpirun -np 2 interFoam -parallel.
     write(case, "system/decomposeParDict", "dictionary", "decomposeParDict",
           "numberOfSubdomains 2;\nmethod simple;\ncoeffs { n (2 1 1); }\n")
@@ -213,12 +223,7 @@ snGradSchemes { default corrected; }
     write(case, "system/fvSolution", "dictionary", "fvSolution", """
 solvers
 {
-    "alpha.water.*"
-    {
-        nAlphaCorr 2; nAlphaSubCycles 1; cAlpha 1; MULESCorr yes; nLimiterIter 5;
-        solver smoothSolver; smoother symGaussSeidel; tolerance 1e-8; relTol 0;
-    }
-    "pcorr.*" { solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0; }
+""" + alpha_solver + """    "pcorr.*" { solver PCG; preconditioner DIC; tolerance 1e-5; relTol 0; }
     p_rgh { solver GAMG; smoother DIC; tolerance 1e-7; relTol 0.01; }
     p_rghFinal { $p_rgh; relTol 0; }
     "(U|k|omega).*" { solver smoothSolver; smoother symGaussSeidel; tolerance 1e-7; relTol 0; }

@@ -109,7 +109,8 @@ fn render_and_report_a_boom_run() {
     assert!(md.contains("## Water ahead of the boom"), "{md}");
     assert_eq!(ahead.matches('%').count(), 2, "{ahead}");
     assert!(ahead.ends_with(" - |"), "{ahead}");
-    // Over the tow: one row for the files after the ramp (0.2 and 0.3 s) in the first 2 s.
+    // Over the tow: one row, the files after the 0.1 s ramp (written a hair after 0.1, 0.2 and
+    // 0.3 s) all in the first 2 s.
     assert!(md.contains("Over the tow, after its ramp"), "{md}");
     let row = md
         .lines()
