@@ -53,3 +53,58 @@ fn free_slip_plates_let_the_layer_slide() {
         );
     }
 }
+
+/// The Poiseuille case scaled up a hundredfold (gap 0.1 m, nu = 0.01 m2/s, F = 0.1 m/s2, so the
+/// same times and a steady peak of 0.0125 m/s; 20 particles across, c0 = 20 m/s), with `gravity_z`
+/// across the gap and the kernel at `coefh`; returns the mean x velocity of each of the 20 rows
+/// at t = 1 s (m/s).
+fn scaled_channel_rows(name: &str, gravity_z: f64, coefh: f64) -> Vec<f64> {
+    let sets = [
+        "dp=0.005".to_string(),
+        "domain.min=[0.0, -0.03]".into(),
+        "domain.max=[0.08, 0.13]".into(),
+        "geometry.fluid.0.max=[0.08, 0.1]".into(),
+        "geometry.wall.0.points=[[0.0, 0.0], [0.08, 0.0]]".into(),
+        "geometry.wall.1.points=[[0.0, 0.1], [0.08, 0.1]]".into(),
+        "geometry.wall.0.layers=5".into(),
+        "geometry.wall.1.layers=5".into(),
+        "fluids.water.nu=0.01".into(),
+        "gauges.0.at=[0.04, 0.05]".into(),
+        "physics.c0=20.0".into(),
+        format!("physics.gravity=[0.1, {gravity_z}]"),
+        format!("physics.coefh={coefh}"),
+    ];
+    let sets: Vec<&str> = sets.iter().map(|s| s.as_str()).collect();
+    let c = common::builtin("poiseuille", &sets);
+    let dir = common::run_dir(name);
+    boomsph::validate::poiseuille(&c, &[1.0], &dir).unwrap();
+    let tab = std::fs::read_to_string(dir.join("poiseuille.csv")).unwrap();
+    let (mut sum, mut count) = (vec![0.0; 20], vec![0usize; 20]);
+    for line in tab.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let row = ((v[1] / 0.005).floor() as usize).min(19);
+        sum[row] += v[2];
+        count[row] += 1;
+    }
+    sum.iter().zip(&count).map(|(s, &n)| s / n as f64).collect()
+}
+
+/// Gravity across a closed, full channel only adds a hydrostatic pressure: the incompressible
+/// flow cannot depend on it. With the kernel at which the square lattice is stable under
+/// pressure (coefh 1.75, docs/validation.md section 10) the rows' mean speeds with g = 9.81 m/s2
+/// across the gap (hydrostatic pressure up to 981 Pa, 800 times the wall shear stress) and
+/// without it agree within 1% of the steady peak (measured: 0.55% at 20 and at 40 particles
+/// across, the hydrostatic compression of 0.25%; at the default coefh 1.2 the lattice
+/// rearranges under the pressure and the flow comes out up to 18% faster: validation section 6).
+#[test]
+fn gravity_across_a_closed_channel_leaves_its_flow_alone_at_coefh_1_75() {
+    let with = scaled_channel_rows("poiseuille_gravity", -9.81, 1.75);
+    let without = scaled_channel_rows("poiseuille_no_gravity", 0.0, 1.75);
+    let peak = 0.1 * 0.1 * 0.1 / (8.0 * 0.01);
+    for (k, (a, b)) in with.iter().zip(&without).enumerate() {
+        assert!(
+            (a - b).abs() < 0.01 * peak,
+            "row {k}: {a:.4e} m/s with gravity, {b:.4e} without (peak {peak:.4e})"
+        );
+    }
+}
