@@ -210,10 +210,6 @@ pub struct Physics {
     /// velocity by epsilon of the difference; 0 is off.
     #[serde(default)]
     pub xsph: f64,
-    /// Surface sinking coefficient: fluid particles at a free surface that converges move into
-    /// the water by coef k dp dt (k the surface's rate of convergence, 1/s); 0 is off.
-    #[serde(default)]
-    pub surface_sinking: f64,
     /// Wall model: "mdbc" or "dbc".
     #[serde(default = "d_walls")]
     pub walls: String,
@@ -1187,7 +1183,6 @@ pub fn validate(c: &Case) -> Result<()> {
     within("physics.shift_coef", p.shift_coef, 0.0, 10.0, "-")?;
     within("physics.shift_surface", p.shift_surface, 0.0, 2.0, "-")?;
     within("physics.xsph", p.xsph, 0.0, 1.0, "-")?;
-    within("physics.surface_sinking", p.surface_sinking, 0.0, 10.0, "-")?;
     let one_of = |key: &str, v: &str, allowed: &[&str]| -> Result<()> {
         if !allowed.contains(&v) {
             return Err(range_err(

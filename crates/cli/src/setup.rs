@@ -1418,13 +1418,6 @@ pub fn build(c: &Case) -> Result<Setup> {
         else {
             continue;
         };
-        if c.physics.surface_sinking > 0.0 {
-            warnings.push(format!(
-                "bodies.{}: towed with physics.surface_sinking = {}: without it the fit of docs/validation.md, section 14, \"How the held water scales\", says about {held:.3} m of surface water per metre of tow would be held ahead of it; surface sinking is an experiment that takes part of that water under the body (tried on the towed box only: docs/validation.md, section 14, \"Surface sinking\")",
-                b.name, c.physics.surface_sinking
-            ));
-            continue;
-        }
         warnings.push(format!(
             "bodies.{}: towed at {} m/s with its keel {:.3} m under the water at dp = {dp} m, it will keep ahead of it about {held:.3} m of water per metre of tow ({:.2} m2 per metre over the run's {towed:.2} m), the top rows of the water it meets held at the surface instead of passing under it: a numerical error, so the water ahead moves with the body and a slick on it is hardly compressed (the fit of docs/validation.md, section 14, \"How the held water scales\", to towed boxes of 0.1-0.2 m draft; the paper's booms at dp = 0.03 m hold 0.13-0.14 m per metre where it gives 0.22 m; `report` counts it on a boom run)",
             b.name,
@@ -1580,7 +1573,6 @@ pub fn build(c: &Case) -> Result<Setup> {
             _ => Shifting::None,
         },
         xsph: c.physics.xsph,
-        surface_sinking: c.physics.surface_sinking,
         walls: match (c.physics.walls.as_str(), c.physics.wall_slip.as_str()) {
             ("dbc", _) => WallModel::Dbc,
             (_, "free-slip") => WallModel::Mdbc(Slip::FreeSlip),
@@ -1710,40 +1702,6 @@ mod tests {
         assert!((t - 1.225).abs() <= 0.006, "{t}");
         assert!(warn(1.0, -0.5).is_empty());
         assert!(warn(3.0, 0.2).is_empty());
-    }
-
-    /// A towed body is warned of the surface water it will hold, from the fit; with surface
-    /// sinking on the warning says that the fit is for runs without it, and is the only one.
-    #[test]
-    fn a_towed_body_is_warned_of_the_water_it_holds() {
-        let text = |sinking: f64| {
-            format!(
-                "name = \"t\"\ndp = 0.05\n[time]\nend = 1.0\noutput = 0.1\n\
-                 [physics]\nsurface_sinking = {sinking}\n\
-                 [[geometry.fluid]]\nshape = \"box\"\nmin = [0.0, 0.0]\nmax = [3.0, 0.5]\n\
-                 [[geometry.wall]]\nshape = \"tank\"\nmin = [0.0, 0.0]\nmax = [3.0, 1.0]\nlayers = 2\n\
-                 [[bodies]]\nname = \"b\"\nshape = \"box\"\nmin = [1.6, 0.4]\nmax = [1.9, 0.6]\n\
-                 density = 500.0\nx = {{ tow = -0.3 }}\nz = \"locked\"\nrotation = \"locked\"\n"
-            )
-        };
-        let warn = |sinking: f64| {
-            build(&case(&text(sinking)))
-                .unwrap()
-                .warnings
-                .into_iter()
-                .filter(|w| w.starts_with("bodies.b: towed"))
-                .collect::<Vec<_>>()
-        };
-        let w = warn(0.0);
-        assert_eq!(w.len(), 1, "{w:?}");
-        assert!(w[0].contains("it will keep ahead of it about"), "{}", w[0]);
-        let w = warn(3.0);
-        assert_eq!(w.len(), 1, "{w:?}");
-        assert!(
-            w[0].starts_with("bodies.b: towed with physics.surface_sinking = 3:"),
-            "{}",
-            w[0]
-        );
     }
 
     /// A fluid box fills its length to the wall when the spacing is typed to a dozen digits: a

@@ -36,13 +36,6 @@ fn xsph_runs_agree_bit_for_bit_and_move_a_little() {
     moved_a_little("physics.xsph=0.5", "xsph");
 }
 
-/// With surface sinking (physics.surface_sinking = 3): the dam break's front and its falling
-/// surface converge and stretch, so some surface particles move.
-#[test]
-fn surface_sinking_runs_agree_bit_for_bit_and_move_a_little() {
-    moved_a_little("physics.surface_sinking=3", "surface_sinking");
-}
-
 /// The dam break with `setting` runs the same on one and two threads, and after 0.05 s its
 /// fluid particles lie elsewhere than without it, by more than 1e-6 dp and less than dp.
 fn moved_a_little(setting: &str, label: &str) {

@@ -582,47 +582,6 @@ impl Context<'_> {
         )
     }
 
-    /// What surface sinking needs at fluid particle `i` at its position `g` (m) of the packed
-    /// state (`shifting::surface_sink`): the concentration gradient (1/m) and position divergence
-    /// (-) as [`Self::concentration`] (fluid and boundary neighbours), and the velocity
-    /// gradient (1/s) from the fluid neighbours by `shifting::velocity_gradient`; None for the
-    /// gradient where it cannot be formed, and all zeros outside the grid.
-    pub fn surface_sums(&self, g: Vector, i: usize) -> (Vector, Real, Option<[[Real; 2]; 2]>) {
-        let pk = self.packed;
-        let z = f32x8::ZERO;
-        let (mut gx, mut gz, mut div) = (z, z, z);
-        let (vxa, vza) = (f32x8::splat(pk.vx[i]), f32x8::splat(pk.vz[i]));
-        // G = sum V (v_b - v_a) (x) grad_a W and L = sum V (r_b - r_a) (x) grad_a W, with
-        // grad_a W = fw (dx, dz) and r_b - r_a = -(dx, dz).
-        let (mut g00, mut g01, mut g10, mut g11) = (z, z, z, z);
-        let (mut l00, mut l01, mut l11) = (z, z, z);
-        for fluid in [true, false] {
-            self.around(g, fluid, |j, dx, dz, _, fw| {
-                let vf = load(&pk.vol, j) * fw;
-                gx += vf * dx;
-                gz += vf * dz;
-                div -= vf * (dx * dx + dz * dz);
-                if fluid {
-                    let (du, dw) = (load(&pk.vx, j) - vxa, load(&pk.vz, j) - vza);
-                    g00 += vf * du * dx;
-                    g01 += vf * du * dz;
-                    g10 += vf * dw * dx;
-                    g11 += vf * dw * dz;
-                    l00 -= vf * dx * dx;
-                    l01 -= vf * dx * dz;
-                    l11 -= vf * dz * dz;
-                }
-            });
-        }
-        let r = |v: f32x8| v.reduce_add() as Real;
-        let (l00, l01, l11) = (r(l00), r(l01), r(l11));
-        let grad_v = crate::shifting::velocity_gradient(
-            [[r(g00), r(g01)], [r(g10), r(g11)]],
-            [[l00, l01], [l01, l11]],
-        );
-        (Vector::new(r(gx), r(gz)), r(div), grad_v)
-    }
-
     /// XSPH's sum sum_b m_b / rho_ab (v_b - v_a) W_ab (m/s) over the fluid particles b around
     /// fluid particle `i` at its position `g` (m) of the packed state, rho_ab = (rho_a + rho_b)/2
     /// (Monaghan 1989): how far the kernel-smoothed velocity there differs from the particle's

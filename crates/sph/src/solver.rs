@@ -91,10 +91,6 @@ pub struct SolverConfig {
     /// XSPH coefficient epsilon (-): each fluid particle also moves by dt epsilon
     /// sum_b m_b / rho_ab (v_b - v_a) W_ab over its fluid neighbours (Monaghan 1989); 0 is off.
     pub xsph: Real,
-    /// Surface sinking coefficient (-; `shifting::surface_sink`): fluid particles at a free
-    /// surface that converges move into the water by coef k dp dt, k the surface's rate of
-    /// convergence; 0 is off.
-    pub surface_sinking: Real,
     /// Wall model.
     pub walls: WallModel,
     /// mDBC only: dry wall particles take part in a fluid neighbour's P_a term only within
@@ -250,9 +246,6 @@ pub struct Solver {
     /// XSPH: each fluid particle's smoothed-velocity difference at the corrector's half step
     /// (m/s), for [`Self::xsph_move`].
     xsph_dv: Vec<Vector>,
-    /// Each fluid particle's surface-sinking move for the step under way (m), from
-    /// [`Self::sinking_moves`]; empty when surface sinking is off.
-    sink_moves: Vec<Vector>,
     /// Some phase is non-Newtonian (and the viscosity laminar): viscosities follow the shear.
     non_newtonian: bool,
     /// Some phase has a yield stress: the yield part of its viscous stress enters the momentum
@@ -351,7 +344,6 @@ impl Solver {
             wall_tau: Vec::new(),
             concentration: Vec::new(),
             xsph_dv: Vec::new(),
-            sink_moves: Vec::new(),
             non_newtonian,
             yield_form,
             bodies: state.bodies,
@@ -666,7 +658,6 @@ impl Solver {
         let lim_c = self.evaluate();
         self.concentration_sums();
         self.xsph_sums();
-        self.sinking_moves(dt);
         let t0 = Instant::now();
         {
             let p = &mut self.particles;
@@ -706,7 +697,6 @@ impl Solver {
         }
         self.shift_particles(dt);
         self.xsph_move(dt);
-        self.sink_particles();
         self.damp(dt);
         self.wrap_periodic();
         self.time += dt;
@@ -865,43 +855,6 @@ impl Solver {
             .for_each(|((x, v), (grad_c, div_r))| {
                 *x += shifting::shift(s, *grad_c, *div_r, v.length(), h, dp, dt);
             });
-    }
-
-    /// With surface sinking on, each fluid particle's move for a step of `dt` (s) from the
-    /// corrector's half-step state (packed), into `sink_moves` (`shifting::surface_sink`).
-    fn sinking_moves(&mut self, dt: Real) {
-        let coef = self.config.surface_sinking;
-        if coef == 0.0 {
-            return;
-        }
-        let t0 = Instant::now();
-        let nb = self.particles.n_bound;
-        let dp = self.config.dp;
-        let ctx = solver_context!(self);
-        let pos = &self.particles.pos;
-        per_fluid(nb, pos.len(), &mut self.sink_moves, |i| {
-            match ctx.surface_sums(pos[i], i) {
-                (grad_c, div_r, Some(grad_v)) => {
-                    shifting::surface_sink(coef, grad_c, div_r, grad_v, dp, dt)
-                }
-                _ => Vector::ZERO,
-            }
-        });
-        self.timers.forces += t0.elapsed();
-    }
-
-    /// Surface sinking at the end of a step: each fluid particle moves by its move from
-    /// [`Self::sinking_moves`]; its velocity and density are kept. Nothing when it is off.
-    fn sink_particles(&mut self) {
-        if self.config.surface_sinking == 0.0 {
-            return;
-        }
-        let nb = self.particles.n_bound;
-        self.particles.pos[nb..]
-            .par_iter_mut()
-            .zip(self.sink_moves.par_iter())
-            .with_min_len(4096)
-            .for_each(|(x, d)| *x += *d);
     }
 
     /// With XSPH on, each fluid particle's sum_b m_b / rho_ab (v_b - v_a) W_ab over its fluid
