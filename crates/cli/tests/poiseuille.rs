@@ -94,7 +94,7 @@ fn scaled_channel_rows(name: &str, gravity_z: f64, coefh: f64) -> Vec<f64> {
 /// pressure (coefh 1.75, docs/validation.md section 10) the rows' mean speeds with g = 9.81 m/s2
 /// across the gap (hydrostatic pressure up to 981 Pa, 800 times the wall shear stress) and
 /// without it agree within 1% of the steady peak (measured: 0.55% at 20 and at 40 particles
-/// across, the hydrostatic compression of 0.25%; at the default coefh 1.2 the lattice
+/// across, the size of the 0.25% hydrostatic compression; at the default coefh 1.2 the lattice
 /// rearranges under the pressure and the flow comes out up to 18% faster: validation section 6).
 #[test]
 fn gravity_across_a_closed_channel_leaves_its_flow_alone_at_coefh_1_75() {
