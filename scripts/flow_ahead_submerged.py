@@ -6,7 +6,8 @@ heights) and by height band, at the given times.
     python3 scripts/flow_ahead_submerged.py RUN [TIME ...]
 
 RUN is a boomsph run folder of that case (its parts.pvd and particle files); TIME defaults to 2 and
-4 s. Needs numpy. Not part of the build or the tests.
+4 s. Needs numpy: `.venv/bin/python`, which `bash scripts/test.sh` sets up, has it. Not part of the
+build or the tests.
 """
 
 import sys
