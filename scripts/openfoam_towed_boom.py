@@ -257,8 +257,8 @@ class SlickSpec(NamedTuple):
     def rows(self):
         """(name, height) of the horizontal lines through the band's cell centres."""
         lo, hi = self.band()
-        n = round((hi - lo) / self.cell)
-        return [(f"s{k}", lo + (k + 0.5) * (hi - lo) / n) for k in range(n)]
+        dz = self.cell_height()
+        return [(f"s{k}", lo + (k + 0.5) * dz) for k in range(round((hi - lo) / dz))]
 
 
 def write_slick(case, slick):

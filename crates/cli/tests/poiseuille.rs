@@ -57,8 +57,8 @@ fn free_slip_plates_let_the_layer_slide() {
 /// The Poiseuille case scaled up a hundredfold (gap 0.1 m, nu = 0.01 m2/s, F = 0.1 m/s2, so the
 /// same times and a steady peak of 0.0125 m/s; 20 particles across, c0 = 20 m/s), with `gravity_z`
 /// across the gap and the kernel at `coefh`; returns the mean x velocity of each of the 20 rows
-/// at t = 1 s (m/s).
-fn scaled_channel_rows(name: &str, gravity_z: f64, coefh: f64) -> Vec<f64> {
+/// at t = 1 s and the steady peak F L^2 / (8 nu) (m/s).
+fn scaled_channel_rows(name: &str, gravity_z: f64, coefh: f64) -> (Vec<f64>, f64) {
     let sets = [
         "dp=0.005".to_string(),
         "domain.min=[0.0, -0.03]".into(),
@@ -77,7 +77,7 @@ fn scaled_channel_rows(name: &str, gravity_z: f64, coefh: f64) -> Vec<f64> {
     let sets: Vec<&str> = sets.iter().map(|s| s.as_str()).collect();
     let c = common::builtin("poiseuille", &sets);
     let dir = common::run_dir(name);
-    boomsph::validate::poiseuille(&c, &[1.0], &dir).unwrap();
+    let checks = boomsph::validate::poiseuille(&c, &[1.0], &dir).unwrap();
     let tab = std::fs::read_to_string(dir.join("poiseuille.csv")).unwrap();
     let (mut sum, mut count) = (vec![0.0; 20], vec![0usize; 20]);
     for line in tab.lines().skip(1) {
@@ -86,21 +86,24 @@ fn scaled_channel_rows(name: &str, gravity_z: f64, coefh: f64) -> Vec<f64> {
         sum[row] += v[2];
         count[row] += 1;
     }
-    sum.iter().zip(&count).map(|(s, &n)| s / n as f64).collect()
+    let rows = sum.iter().zip(&count).map(|(s, &n)| s / n as f64).collect();
+    (rows, checks[0].steady_peak)
 }
 
 /// Gravity across a closed, full channel only adds a hydrostatic pressure: the incompressible
 /// flow cannot depend on it. With the kernel at which the square lattice is stable under
 /// pressure (coefh 1.75, docs/validation.md section 10) the rows' mean speeds with g = 9.81 m/s2
 /// across the gap (hydrostatic pressure up to 981 Pa, 800 times the wall shear stress) and
-/// without it agree within 1% of the steady peak (measured: 0.55% at 20 and at 40 particles
-/// across, the size of the 0.25% hydrostatic compression; at the default coefh 1.2 the lattice
-/// rearranges under the pressure and the flow comes out up to 18% faster: validation section 6).
+/// without it agree within 1% of the steady peak. The continuum's answer is no difference at
+/// all; measured: 0.55% at 20 and at 40 particles across (the size of the 0.25% hydrostatic
+/// compression), so the bound leaves a factor two for the residual and is eighteen times under
+/// what the default coefh 1.2 gives, where the flow comes out up to 18% faster (validation
+/// section 6; the same pair at 1.2 fails the bound, checked).
 #[test]
 fn gravity_across_a_closed_channel_leaves_its_flow_alone_at_coefh_1_75() {
-    let with = scaled_channel_rows("poiseuille_gravity", -9.81, 1.75);
-    let without = scaled_channel_rows("poiseuille_no_gravity", 0.0, 1.75);
-    let peak = 0.1 * 0.1 * 0.1 / (8.0 * 0.01);
+    let (with, peak) = scaled_channel_rows("poiseuille_gravity", -9.81, 1.75);
+    let (without, _) = scaled_channel_rows("poiseuille_no_gravity", 0.0, 1.75);
+    assert!((peak - 0.0125).abs() < 1e-12, "steady peak {peak}");
     for (k, (a, b)) in with.iter().zip(&without).enumerate() {
         assert!(
             (a - b).abs() < 0.01 * peak,
